@@ -1,0 +1,21 @@
+#pragma once
+/// \file
+/// Subcommands of the_sean_bench. Each Add*Command registers its options on `app` and returns
+/// the function to run when that subcommand was chosen; the function returns the exit code and
+/// may throw the library's typed exceptions (mapped to exit codes in main).
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+
+namespace the_sean::apps {
+
+using CommandFn = std::function<int()>;
+
+CommandFn AddEvalCommand(CLI::App& app);
+CommandFn AddInfoCommand(CLI::App& app);
+CommandFn AddSimulateCommand(CLI::App& app);
+CommandFn AddRunCommand(CLI::App& app);
+CommandFn AddMapCommand(CLI::App& app);
+
+}  // namespace the_sean::apps

@@ -1,0 +1,3 @@
+tsb_add_layer(eval
+  SRCS ape.cpp
+  DEPS tsb::pipeline)

@@ -1,0 +1,56 @@
+#include "the_sean/mapping/mapping_options.hpp"
+
+namespace the_sean {
+
+const EnumNames<MappingMethod>& MappingMethodNames() {
+  static const EnumNames<MappingMethod> names = {{MappingMethod::kEsvo, "esvo"}, {MappingMethod::kEsvo2, "esvo2"}};
+  return names;
+}
+
+const EnumNames<FusionStrategy>& FusionStrategyNames() {
+  static const EnumNames<FusionStrategy> names = {{FusionStrategy::kConstPoints, "const_points"},
+                                                  {FusionStrategy::kConstFrames, "const_frames"}};
+  return names;
+}
+
+void SgmOptions::Check(const std::string& path) const {
+  TSB_CHECK_OPTION(num_disparities > 0 && num_disparities % 16 == 0, path, num_disparities,
+                   "a positive multiple of 16 (cv::StereoSGBM)");
+  TSB_CHECK_OPTION(block_size >= 1 && block_size % 2 == 1, path, block_size, "odd and >= 1");
+  TSB_CHECK_GE(path, p1, 0);
+  TSB_CHECK_OPTION(p2 > p1, path, p2, "> p1");
+  TSB_CHECK_RANGE(path, uniqueness_ratio, 0, 100);
+  TSB_CHECK_GE(path, min_points, 1);
+  TSB_CHECK_GT(path, mask_window_ms, 0.0);
+}
+
+void MappingOptions::Check(const std::string& path) const {
+  TSB_CHECK_GT(path, inv_depth_min, 0.0);
+  TSB_CHECK_OPTION(inv_depth_max > inv_depth_min, path, inv_depth_max, "> inv_depth_min");
+  TSB_CHECK_GT(path, process_event_num, 0);
+  TSB_CHECK_GT(path, event_window_ms, 0.0);
+  TSB_CHECK_OPTION(patch_width >= 3 && patch_width % 2 == 1, path, patch_width, "odd and >= 3");
+  TSB_CHECK_OPTION(patch_height >= 1 && patch_height % 2 == 1, path, patch_height, "odd and >= 1");
+  TSB_CHECK_GE(path, bm_min_disparity, 0);
+  TSB_CHECK_OPTION(bm_max_disparity > bm_min_disparity, path, bm_max_disparity, "> bm_min_disparity");
+  TSB_CHECK_GE(path, bm_step, 1);
+  TSB_CHECK_RANGE(path, bm_zncc_threshold, 0.0, 1.0);
+  TSB_CHECK_GT(path, residual_vis_threshold, 0.0);
+  TSB_CHECK_GT(path, stdvar_vis_threshold, 0.0);
+  TSB_CHECK_GE(path, age_vis_threshold, 0);
+  TSB_CHECK_GE(path, fusion_radius, 0);
+  TSB_CHECK_GE(path, max_fusion_frames, 1);
+  TSB_CHECK_GE(path, max_fusion_points, 1);
+  TSB_CHECK_GT(path, tdist_nu, 2.0);
+  TSB_CHECK_GT(path, tdist_scale, 0.0);
+  TSB_CHECK_GE(path, refine_iterations, 0);
+  TSB_CHECK_GE(path, regularization_radius, 1);
+  TSB_CHECK_GE(path, regularization_min_neighbours, 0);
+  TSB_CHECK_GE(path, regularization_min_close, 0);
+  TSB_CHECK_GE(path, aa_cells_x, 1);
+  TSB_CHECK_GE(path, aa_cells_y, 1);
+  TSB_CHECK_GT(path, eta_select_points, 0.0);
+  TSB_CHECK_GT(path, temporal_min_distance_m, 0.0);
+}
+
+}  // namespace the_sean

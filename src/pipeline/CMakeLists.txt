@@ -1,0 +1,3 @@
+tsb_add_layer(pipeline
+  SRCS run_options.cpp
+  DEPS tsb::trigger)

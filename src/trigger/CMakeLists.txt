@@ -1,0 +1,3 @@
+tsb_add_layer(trigger
+  SRCS policies.cpp
+  DEPS tsb::tracking)

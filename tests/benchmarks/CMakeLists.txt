@@ -1,0 +1,1 @@
+# Google Benchmark kernels: tsb_add_benchmark(<name> SRCS ... LINK ...).

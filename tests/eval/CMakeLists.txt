@@ -1,0 +1,1 @@
+tsb_add_test(eval/ape SRCS ape_test.cpp LINK tsb::eval)

@@ -1,0 +1,1 @@
+# Tests of the representation layer (tsb_add_test(<layer>/<name> SRCS ... LINK ...)).
