@@ -15,7 +15,6 @@ CommandFn AddStub(CLI::App& app, const char* name, const char* help) {
 
 CommandFn AddInfoCommand(CLI::App& app) { return AddStub(app, "info", "summary of a recording (format, events, rates, calibration, GT)"); }
 CommandFn AddSimulateCommand(CLI::App& app) { return AddStub(app, "simulate", "simulate a digital twin of a paper sequence"); }
-CommandFn AddRunCommand(CLI::App& app) { return AddStub(app, "run", "run stereo event VO on a sequence"); }
 CommandFn AddMapCommand(CLI::App& app) { return AddStub(app, "map", "mapping only, with ground-truth poses, scored against twin depth"); }
 
 }  // namespace the_sean::apps

@@ -1,3 +1,3 @@
 tsb_add_layer(eval
-  SRCS ape.cpp
+  SRCS ape.cpp run_report.cpp
   DEPS tsb::pipeline)

@@ -28,5 +28,4 @@ printf '5 0 0 0 0 0 0 1\n6 1 0 0 0 0 0 1\n' > $TMP/far.txt
 check no_pairs 1 'no pose pairs associate' -- "$BIN" eval --ref $TMP/far.txt --est $G/estimate.txt
 check bad_align 2 "allowed values are none\|se3\|sim3\|origin" -- "$BIN" eval --ref $G/groundtruth.txt --est $G/estimate.txt --align foo
 check missing_arg 2 'est' -- "$BIN" eval --ref $G/groundtruth.txt
-check unimplemented 1 'not implemented' -- "$BIN" run somewhere
 exit $fail

@@ -1,1 +1,1 @@
-# Tests of the pipeline layer (tsb_add_test(<layer>/<name> SRCS ... LINK ...)).
+tsb_add_test(pipeline/presets SRCS presets_test.cpp LINK tsb::pipeline)

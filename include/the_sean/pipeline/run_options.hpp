@@ -14,21 +14,32 @@
 
 namespace the_sean {
 
+/// What a map action does at a tick where the policy did not ask for tracking: mapping needs the
+/// pose of the observation it maps at.
+enum class MapPose { kTrack, kLastPose };
+const EnumNames<MapPose>& MapPoseNames();  // track|last_pose
+
 struct SchedulerOptions {
   static constexpr bool kIsOptions = true;
   double tick_ms = 10.0;            ///< decision tick (the paper's decision chain) [ms]
   double active_window_ms = 30.0;   ///< N_e counts left events in this window [ms] (paper: 30 ms)
-  double event_buffer_ms = 60.0;    ///< recent events kept for mapping [ms]
-  int max_lost_ticks = 0;           ///< unused placeholder for future loss handling (0 = off)
-  int min_map_points = 300;         ///< a published map with fewer points triggers re-initialisation
+  double event_buffer_ms = 60.0;    ///< recent left events kept for mapping [ms]
+  /// track: run (and count) tracking first so the map is built at a tracked pose (ESVO maps only
+  /// at tracked TS); last_pose: map with the last tracked pose (zero-motion assumption).
+  MapPose map_without_track = MapPose::kTrack;
+  int min_map_points = 300;         ///< a published map with fewer points means lost (ESVO: BATCH_SIZE)
+  /// On re-initialisation the new map is anchored at the last tracked pose, so the trajectory stays
+  /// in one world frame (ESVO restarts at identity). false reproduces ESVO's restart.
+  bool reinit_keep_pose = true;
 
   template <class V>
   void Visit(V& v) {
     v("tick_ms", tick_ms);
     v("active_window_ms", active_window_ms);
     v("event_buffer_ms", event_buffer_ms);
-    v("max_lost_ticks", max_lost_ticks);
+    v.Enum("map_without_track", map_without_track, MapPoseNames());
     v("min_map_points", min_map_points);
+    v("reinit_keep_pose", reinit_keep_pose);
   }
   void Check(const std::string& path) const;
 };

@@ -16,10 +16,10 @@ namespace the_sean {
 
 /// What a policy may look at when deciding (nothing from the future, no ground truth).
 struct TickInput {
-  int64_t t_ns = 0;              ///< tick time (end of the tick interval)
+  int64_t t_ns = 0;              ///< tick time: the tick covers events with t in [t_ns - tick_ns, t_ns)
   int64_t tick_index = 0;        ///< 0, 1, 2, ... decision ticks
   int64_t tick_ns = 10'000'000;  ///< tick length [ns]
-  /// Left events of this tick (t in (t_ns - tick_ns, t_ns]) are events[begin, end).
+  /// Left events of this tick (t in [t_ns - tick_ns, t_ns)) are events[begin, end).
   const EventArray* events = nullptr;
   std::size_t begin = 0, end = 0;
   int64_t events_in_tick = 0;    ///< left + right events of this tick

@@ -1,0 +1,14 @@
+# DSEC zurich_city_04_a (Gehrig et al., RA-L 2021). Expected under --data-root: the DSEC folder
+# dsec/zurich_city_04_a/ (events/{left,right}/events.h5 + rectify_map.h5) with its calibration
+# dsec/zurich_city_04_a_calibration/cam_to_cam.yaml (as distributed), and the LiDAR-IMU ground
+# truth of zurich_city_04 converted to the left event camera (ES-PTAM's stamped_groundtruth.txt)
+# at dsec/zurich_city_04_cam0_10hz.txt. Window: ES-PTAM's evaluation window (DSEC clock, s).
+name: dsec_zurich_city_04a
+paper_name: city04a
+dataset: dsec
+path: dsec/zurich_city_04_a
+gt: dsec/zurich_city_04_cam0_10hz.txt
+window_absolute: true
+window_start_s: 36472.354460000
+window_end_s: 36505.507067000
+twin_preset: dsec_zurich_city_04a

@@ -1,0 +1,11 @@
+# RPG stereo DAVIS (Zhou et al., ECCV 2018), sequence "desk" as ESVO uses it (rpg_*_edited).
+# Expected layout under --data-root: the RPG text folder rpg/desk/ (events_left.txt,
+# events_right.txt, calib/left.yaml, calib/right.yaml, groundtruth.txt); see README "Datasets".
+name: rpg_desk
+paper_name: desk
+dataset: rpg
+path: rpg/desk
+window_absolute: false
+window_start_s: 0
+window_end_s: 0
+twin_preset: rpg_desk

@@ -1,0 +1,53 @@
+#pragma once
+/// \file
+/// Metrics of one run (paper section V-A) and the files `run` writes:
+///  - APE RMS/STD [cm] of T_world_left against the ground truth, evo-exact, SE(3) alignment;
+///  - TTR = 100 * tracks / N and MTR = 100 * maps / N with N the number of decision ticks;
+///  - metrics.csv, decisions.csv (one row per tick), timing.csv, trajectory.txt, config.yaml.
+
+#include <cstdio>
+#include <optional>
+#include <string>
+
+#include "the_sean/eval/ape.hpp"
+#include "the_sean/pipeline/runner.hpp"
+
+namespace the_sean {
+
+struct RunMetrics {
+  std::string sequence;
+  std::string method;
+  double ape_rms_cm = 0.0 / 0.0;
+  double ape_std_cm = 0.0 / 0.0;
+  int ape_pairs = 0;
+  double ttr_pct = 0.0;
+  double mtr_pct = 0.0;
+  int64_t decisions = 0, tracks = 0, maps = 0, reinits = 0, events = 0;
+  double duration_s = 0.0;  ///< processed sequence time
+  double wall_s = 0.0;
+  double rtf = 0.0;         ///< duration_s / wall_s
+  double peak_rss_mb = 0.0;
+};
+
+/// TTR/MTR/counters from the summary; APE if `gt` is given and enough poses associate (else NaN).
+RunMetrics ComputeRunMetrics(const std::string& sequence, const std::string& method, const RunSummary& summary,
+                             const std::optional<Trajectory>& gt, const ApeOptions& ape);
+
+std::string MetricsCsvHeader();
+std::string MetricsCsvRow(const RunMetrics& m);
+
+/// Streams decisions.csv to a temporary file; Commit() renames it to its final name.
+class DecisionsCsvWriter {
+ public:
+  explicit DecisionsCsvWriter(const std::string& path);
+  ~DecisionsCsvWriter();
+  void Write(const TickRecord& r);
+  void Commit();
+  static std::string Header();
+
+ private:
+  std::string path_, tmp_;
+  std::FILE* f_ = nullptr;
+};
+
+}  // namespace the_sean

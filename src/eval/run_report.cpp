@@ -1,0 +1,111 @@
+#include "the_sean/eval/run_report.hpp"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "the_sean/util/error.hpp"
+#include "the_sean/util/fs.hpp"
+#include "the_sean/util/time.hpp"
+
+namespace the_sean {
+
+RunMetrics ComputeRunMetrics(const std::string& sequence, const std::string& method, const RunSummary& s,
+                             const std::optional<Trajectory>& gt, const ApeOptions& ape) {
+  RunMetrics m;
+  m.sequence = sequence;
+  m.method = method;
+  m.decisions = s.decisions;
+  m.tracks = s.tracks;
+  m.maps = s.maps;
+  m.reinits = s.reinits;
+  m.events = s.events;
+  m.ttr_pct = s.decisions > 0 ? 100.0 * s.tracks / s.decisions : 0.0;
+  m.mtr_pct = s.decisions > 0 ? 100.0 * s.maps / s.decisions : 0.0;
+  m.duration_s = NsToSec(s.t_end_ns - s.t_begin_ns);
+  m.wall_s = s.wall_s;
+  m.rtf = s.wall_s > 0 ? m.duration_s / s.wall_s : 0.0;
+  m.peak_rss_mb = PeakRssMb();
+  if (gt.has_value() && s.trajectory_left.size() >= 3) {
+    try {
+      const ApeResult r = ComputeApe(*gt, s.trajectory_left, ape);
+      m.ape_rms_cm = 100.0 * r.rmse;
+      m.ape_std_cm = 100.0 * r.std;
+      m.ape_pairs = r.pairs;
+    } catch (const DataError&) {
+      // No association / degenerate alignment: APE stays NaN and is reported as empty.
+    }
+  }
+  return m;
+}
+
+std::string MetricsCsvHeader() {
+  return "sequence,method,ape_rms_cm,ape_std_cm,ttr_pct,mtr_pct,decisions,tracks,maps,reinits,events,duration_s,"
+         "wall_s,rtf,peak_rss_mb";
+}
+
+namespace {
+std::string Num(double v, int decimals) { return std::isfinite(v) ? fmt::format("{:.{}f}", v, decimals) : ""; }
+}  // namespace
+
+std::string MetricsCsvRow(const RunMetrics& m) {
+  return fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}", m.sequence, m.method, Num(m.ape_rms_cm, 3),
+                     Num(m.ape_std_cm, 3), Num(m.ttr_pct, 2), Num(m.mtr_pct, 2), m.decisions, m.tracks, m.maps,
+                     m.reinits, m.events, Num(m.duration_s, 3), Num(m.wall_s, 3), Num(m.rtf, 3),
+                     Num(m.peak_rss_mb, 1));
+}
+
+DecisionsCsvWriter::DecisionsCsvWriter(const std::string& path) : path_(path) {
+  const std::filesystem::path p(path);
+  if (p.has_parent_path()) MakeDirs(p.parent_path().string());
+  tmp_ = fmt::format("{}.tmp.{}", path, ::getpid());
+  f_ = std::fopen(tmp_.c_str(), "w");
+  if (f_ == nullptr) TSB_THROW(IoError, "cannot write '{}'", path);
+  std::fprintf(f_, "%s\n", Header().c_str());
+}
+
+DecisionsCsvWriter::~DecisionsCsvWriter() {
+  if (f_ != nullptr) {
+    std::fclose(f_);
+    std::remove(tmp_.c_str());
+  }
+}
+
+std::string DecisionsCsvWriter::Header() {
+  return "t,events,n_e,initialized,a_track,a_map,tracked,mapped,reinit,i_track,n_sgm,n_bm,n_fused,map_size,"
+         "q_map_on,q_map_off,q_track_on,q_track_off,eps_map,eps_track,reward_map,reward_track,loss_map,loss_track";
+}
+
+void DecisionsCsvWriter::Write(const TickRecord& r) {
+  const auto& o = r.estimator.outcome;
+  const auto& d = r.decision;
+  const auto& l = r.learning;
+  const std::string line = fmt::format(
+      "{},{},{},{:d},{:d},{:d},{:d},{:d},{:d},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", FormatStampSec(r.t_ns),
+      r.events, r.n_e, r.initialized_before, d.track, d.map, o.tracked, o.mapped, r.estimator.reinitialized,
+      o.tracked ? fmt::format("{:.6g}", o.i_track) : "", o.initializing ? std::to_string(o.n_sgm) : "",
+      (o.mapped && !o.initializing) ? std::to_string(o.n_bm) : "",
+      (o.mapped && !o.initializing) ? std::to_string(r.estimator.mapping.n_fused) : "", r.estimator.map_size,
+      Num(d.q_map_on, 6), Num(d.q_map_off, 6), Num(d.q_track_on, 6), Num(d.q_track_off, 6), Num(d.epsilon_map, 4),
+      Num(d.epsilon_track, 4), Num(l.reward_map, 6), Num(l.reward_track, 6), Num(l.loss_map, 6), Num(l.loss_track, 6));
+  if (std::fputs(line.c_str(), f_) < 0) TSB_THROW(IoError, "cannot write '{}' (disk full?)", path_);
+}
+
+void DecisionsCsvWriter::Commit() {
+  if (f_ == nullptr) return;
+  const bool ok = std::fflush(f_) == 0;
+  std::fclose(f_);
+  f_ = nullptr;
+  if (!ok) {
+    std::remove(tmp_.c_str());
+    TSB_THROW(IoError, "cannot write '{}' (disk full?)", path_);
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp_, path_, ec);
+  if (ec) TSB_THROW(IoError, "cannot write '{}': {}", path_, ec.message());
+}
+
+}  // namespace the_sean

@@ -1,0 +1,193 @@
+#include "the_sean/pipeline/estimator.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "the_sean/util/error.hpp"
+#include "the_sean/util/time.hpp"
+
+namespace the_sean {
+
+Estimator::Estimator(const RunOptions& options, const StereoRig& rig, const RectificationMaps& left,
+                     const RectificationMaps& right, ThreadPool* pool, StageTimer* timer, uint64_t seed)
+    : options_(options),
+      rig_(rig),
+      left_maps_(left),
+      right_maps_(right),
+      timer_(timer),
+      sae_left_(rig.left.width, rig.left.height),
+      sae_right_(rig.right.width, rig.right.height),
+      ts_builder_(options.time_surface, left, right) {
+  if (options_.use_adaptive_accumulation) {
+    aa_ = std::make_unique<AdaptiveAccumulator>(options_.adaptive_accumulation, left);
+  }
+  mapper_ = Mapper::Create(options_.mapping, rig_, left_maps_, right_maps_, pool, timer_);
+  tracker_ = std::make_unique<Tracker>(options_.tracking, rig_, left_maps_.valid_mask, seed);
+}
+
+Estimator::~Estimator() = default;
+
+void Estimator::AddEvents(const StereoEvents& events) {
+  sae_left_.Update(events.left);
+  sae_right_.Update(events.right);
+  left_buffer_.Append(events.left, 0, events.left.size());
+  // Keep the last event_buffer_ms of left events.
+  if (!left_buffer_.empty()) {
+    const int64_t keep_from = left_buffer_.t_ns.back() - MsToNs(options_.scheduler.event_buffer_ms);
+    const std::size_t drop = left_buffer_.LowerBound(keep_from);
+    if (drop > 0 && drop * 2 > left_buffer_.size()) left_buffer_.EraseFront(drop);
+  }
+}
+
+const TimeSurfaceFrame& Estimator::LeftFrame(int64_t t_ns) {
+  if (frame_t_ns_ != t_ns) {
+    ScopedStage s(timer_, "ts_render");
+    ts_builder_.BuildLeft(sae_left_, t_ns, &frame_);
+    frame_t_ns_ = t_ns;
+    frame_has_right_ = false;
+  }
+  return frame_;
+}
+
+const TimeSurfaceFrame& Estimator::StereoFrame(int64_t t_ns) {
+  if (frame_t_ns_ != t_ns || !frame_has_right_) {
+    ScopedStage s(timer_, "ts_render");
+    ts_builder_.Build(sae_left_, sae_right_, t_ns, &frame_);
+    frame_t_ns_ = t_ns;
+    frame_has_right_ = true;
+  }
+  return frame_;
+}
+
+bool Estimator::PoseAt(int64_t t_ns, SE3* T) const {
+  if (trajectory_.empty()) return false;
+  if (t_ns >= trajectory_.t_end_ns()) {
+    *T = trajectory_.poses().back();
+    return true;
+  }
+  if (t_ns <= trajectory_.t_begin_ns()) {
+    *T = trajectory_.poses().front();
+    return true;
+  }
+  return trajectory_.Interpolate(t_ns, T);
+}
+
+MappingInput Estimator::MakeMappingInput(int64_t t_ns, const SE3& T_world_obs) {
+  MappingInput in;
+  in.t_ns = t_ns;
+  in.ts = &StereoFrame(t_ns);
+  in.left_events = &left_buffer_;
+  in.T_world_obs = T_world_obs;
+  if (aa_) {
+    ScopedStage s(timer_, "aa_render");
+    // ESVO2 renders AA at every 10 ms tick from the events since its previous render; the map
+    // step uses the latest render, i.e. the events of the last tick interval.
+    const int64_t tick_ns = MsToNs(options_.scheduler.tick_ms);
+    const std::size_t b = left_buffer_.LowerBound(t_ns - tick_ns);
+    const std::size_t e = left_buffer_.LowerBound(t_ns);
+    aa_->Render(left_buffer_, b, e, t_ns, &aa_frame_);
+    in.aa = &aa_frame_;
+  }
+  if (initialized_) {
+    in.pose_at = [this](int64_t t, SE3* T) { return PoseAt(t, T); };
+  }
+  return in;
+}
+
+TrackingResult Estimator::RunTracking(int64_t t_ns) {
+  const TimeSurfaceFrame& f = LeftFrame(t_ns);
+  SE3 T_init = T_world_cur_;
+  if (options_.tracking.motion_prior == MotionPrior::kConstantVelocity && velocity_dt_ns_ > 0) {
+    // Extrapolate the last relative motion to this tick (scaled in the tangent space).
+    const double s = static_cast<double>(t_ns - t_cur_ns_) / static_cast<double>(velocity_dt_ns_);
+    T_init = T_world_cur_ * ExpSE3(s * LogSE3(velocity_));
+  }
+  ScopedStage st(timer_, "tracking");
+  return tracker_->Track(f.tracking, t_ns, T_init);
+}
+
+void Estimator::Lose(int64_t t_ns, EstimatorTick* tick) {
+  initialized_ = false;
+  mapper_->Reset();
+  ++reinits_;
+  tick->reinitialized = true;
+  tick->outcome.lost = true;
+  T_world_anchor_ = options_.scheduler.reinit_keep_pose ? T_world_cur_ : SE3::Identity();
+  velocity_dt_ns_ = 0;
+}
+
+EstimatorTick Estimator::Tick(int64_t t_ns, bool map, bool track) {
+  EstimatorTick tick;
+  if (!initialized_) {
+    if (map) {
+      tick.outcome.initializing = true;
+      tick.outcome.mapped = true;
+      MappingInput in = MakeMappingInput(t_ns, T_world_anchor_);
+      {
+        ScopedStage s(timer_, "initialization");
+        tick.mapping = mapper_->Initialize(in);
+      }
+      tick.outcome.n_sgm = tick.mapping.n_sgm;
+      tick.outcome.init_success = tick.mapping.success;
+      const ReferenceMap* ref = mapper_->reference();
+      if (tick.mapping.success && ref != nullptr &&
+          static_cast<int>(ref->points_ref.size()) >= options_.scheduler.min_map_points) {
+        initialized_ = true;
+        T_world_cur_ = T_world_anchor_;
+        t_cur_ns_ = t_ns;
+        tracker_->SetReference(*ref);
+        if (trajectory_.empty() || t_ns > trajectory_.t_end_ns()) trajectory_.Push(t_ns, T_world_cur_);
+      } else if (tick.mapping.success) {
+        tick.outcome.init_success = false;
+        mapper_->Reset();
+      }
+    }
+    tick.initialized_after = initialized_;
+    tick.map_size = mapper_->reference() != nullptr ? static_cast<int>(mapper_->reference()->points_ref.size()) : 0;
+    return tick;
+  }
+
+  const bool need_track = track || (map && options_.scheduler.map_without_track == MapPose::kTrack);
+  if (need_track) {
+    tick.forced_track = !track;
+    tick.outcome.tracked = true;
+    tick.tracking = RunTracking(t_ns);
+    tick.outcome.i_track = tick.tracking.i_track;
+    tick.outcome.track_ok = tick.tracking.ok;
+    if (!tick.tracking.ok) {
+      Lose(t_ns, &tick);
+      tick.initialized_after = false;
+      return tick;
+    }
+    const SE3 T_prev = T_world_cur_;
+    velocity_ = T_prev.inverse() * tick.tracking.T_world_cur;
+    velocity_dt_ns_ = t_ns - t_cur_ns_;
+    T_world_cur_ = tick.tracking.T_world_cur;
+    t_cur_ns_ = t_ns;
+    if (t_ns > trajectory_.t_end_ns()) trajectory_.Push(t_ns, T_world_cur_);
+  }
+
+  if (map) {
+    tick.outcome.mapped = true;
+    MappingInput in = MakeMappingInput(t_ns, T_world_cur_);
+    {
+      ScopedStage s(timer_, "mapping");
+      tick.mapping = mapper_->Step(in);
+    }
+    tick.outcome.n_bm = tick.mapping.n_bm_valid;
+    if (tick.mapping.published && mapper_->reference() != nullptr) {
+      const ReferenceMap& ref = *mapper_->reference();
+      if (static_cast<int>(ref.points_ref.size()) < options_.scheduler.min_map_points) {
+        Lose(t_ns, &tick);
+        tick.initialized_after = false;
+        return tick;
+      }
+      tracker_->SetReference(ref);
+    }
+  }
+  tick.initialized_after = initialized_;
+  tick.map_size = mapper_->reference() != nullptr ? static_cast<int>(mapper_->reference()->points_ref.size()) : 0;
+  return tick;
+}
+
+}  // namespace the_sean

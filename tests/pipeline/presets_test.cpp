@@ -1,0 +1,102 @@
+#include "the_sean/pipeline/presets.hpp"
+
+#include <gtest/gtest.h>
+
+#include "testing/test_utils.hpp"
+#include "the_sean/util/error.hpp"
+#include "the_sean/util/fs.hpp"
+
+namespace the_sean {
+namespace {
+
+TEST(Presets, EveryMethodResolvesForEveryDataset) {
+  const std::vector<std::string> methods = MethodNames();
+  ASSERT_GE(methods.size(), 6u);
+  for (const auto& m : methods) {
+    for (const std::string family : {"rpg", "mvsec", "dsec"}) {
+      SCOPED_TRACE(m + " / " + family);
+      const ResolvedConfig c = ResolveRunOptions(m, family, {}, {});
+      EXPECT_EQ(c.options.method, m);
+      EXPECT_FALSE(c.sources.empty());
+    }
+  }
+}
+
+TEST(Presets, MethodsDefineTheirEstimatorAndPolicy) {
+  const RunOptions esvo = ResolveRunOptions("esvo", "rpg", {}, {}).options;
+  EXPECT_EQ(esvo.mapping.method, MappingMethod::kEsvo);
+  EXPECT_EQ(esvo.time_surface.mode, TimeSurfaceMode::kEsvo);
+  EXPECT_EQ(esvo.trigger.policy, PolicyKind::kFixed);
+  EXPECT_FALSE(esvo.use_adaptive_accumulation);
+  const RunOptions aa = ResolveRunOptions("aa-the-sean", "dsec", {}, {}).options;
+  EXPECT_EQ(aa.mapping.method, MappingMethod::kEsvo2);
+  EXPECT_EQ(aa.time_surface.mode, TimeSurfaceMode::kEsvo2);
+  EXPECT_EQ(aa.trigger.policy, PolicyKind::kSean);
+  EXPECT_TRUE(aa.use_adaptive_accumulation);
+}
+
+TEST(Presets, UnknownMethodListsAllowed) {
+  try {
+    ResolveRunOptions("esvo3", "rpg", {}, {});
+    FAIL();
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("esvo2"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Presets, SetOverridesAndStrictKeys) {
+  const RunOptions o = ResolveRunOptions("esvo", "rpg", {}, {"tracking.max_iterations=7", "scheduler.tick_ms=5"}).options;
+  EXPECT_EQ(o.tracking.max_iterations, 7);
+  EXPECT_DOUBLE_EQ(o.scheduler.tick_ms, 5.0);
+  try {
+    ResolveRunOptions("esvo", "rpg", {}, {"tracking.max_iteration=7"});
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("tracking.max_iteration"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("max_iterations"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(ResolveRunOptions("esvo", "rpg", {}, {"tracking.max_iterations=0"}), ConfigError);
+  EXPECT_THROW(ResolveRunOptions("esvo", "rpg", {}, {"novalue"}), UsageError);
+}
+
+TEST(Presets, ConfigFileOverlayAndErrorsNameTheFile) {
+  testing::TempDir dir;
+  WriteFileAtomic(dir / "a.yaml", "tracking:\n  batch_size: 123\n");
+  EXPECT_EQ(ResolveRunOptions("esvo", "mvsec", {dir / "a.yaml"}, {}).options.tracking.batch_size, 123);
+  WriteFileAtomic(dir / "b.yaml", "trigger:\n  policy: sometimes\n");
+  try {
+    ResolveRunOptions("esvo", "mvsec", {dir / "b.yaml"}, {});
+    FAIL();
+  } catch (const ConfigError& e) {
+    const std::string w = e.what();
+    EXPECT_NE(w.find("b.yaml"), std::string::npos) << w;
+    EXPECT_NE(w.find("trigger.policy"), std::string::npos) << w;
+    EXPECT_NE(w.find("fixed|event_count|sean"), std::string::npos) << w;
+  }
+}
+
+TEST(Presets, ResolvedConfigRoundTrips) {
+  const RunOptions o = ResolveRunOptions("ts-the-sean", "dsec", {}, {}).options;
+  RunOptions back;
+  LoadOptions(YAML::Load(OptionsToYaml(o)), &back);
+  EXPECT_EQ(OptionsToYaml(back), OptionsToYaml(o));
+}
+
+TEST(SequenceConfigs, AllTwelvePaperSequencesLoad) {
+  const std::vector<std::string> names = SequenceConfigNames();
+  EXPECT_EQ(names.size(), 12u);
+  for (const auto& n : names) {
+    SCOPED_TRACE(n);
+    const SequenceConfig c = LoadSequenceConfig(n);
+    EXPECT_EQ(c.name, n);
+    EXPECT_EQ(c.twin_preset, n);
+    EXPECT_FALSE(c.paper_name.empty());
+  }
+  const SequenceConfig d = LoadSequenceConfig("dsec_zurich_city_04a");
+  EXPECT_TRUE(d.window_absolute);
+  EXPECT_NEAR(d.window_start_s, 36472.35446, 1e-6);
+  EXPECT_THROW(LoadSequenceConfig("rpg_boxes"), UsageError);
+}
+
+}  // namespace
+}  // namespace the_sean
