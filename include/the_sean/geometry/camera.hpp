@@ -33,6 +33,9 @@ struct CameraIntrinsics {
   /// Camera-frame point -> raw pixel (with distortion). False if z <= 0.
   bool Project(const Vec3& p_cam, Vec2* px) const;
   /// Raw pixel -> undistorted normalised point (iterative inversion, converged to 1e-12).
+  /// Newton (radtan: 2-D with step halving; equidistant: on theta) to machine precision, so that
+  /// Project((xn, 1)) of the result xn reproduces px to ~1e-12 px. NaN (both entries) where the
+  /// distortion cannot be inverted (outside its monotonic range / beyond 90 deg for equidistant).
   Vec2 UndistortToNormalized(const Vec2& px) const;
 };
 

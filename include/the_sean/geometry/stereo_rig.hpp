@@ -47,7 +47,8 @@ struct RectificationMaps {
   int raw_width = 0, raw_height = 0;    ///< raw sensor size
   int rect_width = 0, rect_height = 0;  ///< rectified image size
   /// Raw pixel (x, y) -> rectified sub-pixel coordinates, row-major (index y * raw_width + x);
-  /// NaN where the point falls outside the rectified image.
+  /// NaN where the point falls outside the rectified image, i.e. outside
+  /// [0, rect_width-1] x [0, rect_height-1] (the bilinear-interpolation domain).
   std::vector<float> raw_to_rect_x, raw_to_rect_y;
   /// Rectified pixel -> raw coordinates, CV_32FC1 maps for cv::remap.
   cv::Mat rect_to_raw_x, rect_to_raw_y;
@@ -62,6 +63,16 @@ struct RectificationMaps {
     return *xr == *xr;  // not NaN
   }
 };
+
+/// Rectified pixel coordinates of raw (distorted) pixels, not clipped to the rectified image:
+/// cv::undistortPoints(Iter) / cv::fisheye::undistortPoints with R = R_rect and P(:,0:3), tight
+/// termination criteria. Every result is verified by reprojecting R_rect^-1 P3^-1 (u, v, 1) into the
+/// raw camera; entries that miss their raw pixel by more than 1e-6 px are NaN.
+std::vector<Vec2> RawToRectPoints(const CameraIntrinsics& cam, const Mat3& R_rect, const Mat34& P,
+                                  const std::vector<Vec2>& raw_px);
+/// RawToRectPoints for every raw pixel: CV_64FC2, raw_height x raw_width, (x_rect, y_rect) at row y,
+/// column x -- the layout of DSEC's rectify_map.h5 and MVSEC's *_{x,y}_map.txt (unclipped).
+cv::Mat RawToRectGrid(const CameraIntrinsics& cam, const Mat3& R_rect, const Mat34& P);
 
 /// Builds both maps with OpenCV (undistortPoints / fisheye::undistortPoints for raw->rect with
 /// tight iteration criteria; initUndistortRectifyMap / fisheye variant for rect->raw).
