@@ -24,6 +24,7 @@ CommandFn AddRunCommand(CLI::App& app) {
     std::string seq, method = "esvo", out, gt, calib, format = "auto", sequence_config, data_root, sean;
     std::vector<std::string> configs, sets;
     double t_start = std::numeric_limits<double>::quiet_NaN(), t_end = std::numeric_limits<double>::quiet_NaN();
+    double duration = std::numeric_limits<double>::quiet_NaN();
     uint64_t seed = 0;
     int threads = 1;
     bool quiet = false;
@@ -43,6 +44,7 @@ CommandFn AddRunCommand(CLI::App& app) {
   sub->add_option("--format", a->format, "auto|dsec|mvsec|rpg")->capture_default_str();
   sub->add_option("--t-start", a->t_start, "start [s] relative to the first event (default: first event)");
   sub->add_option("--t-end", a->t_end, "end [s] relative to the first event (default: last event)");
+  sub->add_option("--duration", a->duration, "process at most this many seconds from the start of the window [s]");
   sub->add_option("--sequence-config", a->sequence_config,
                   "configs/sequences entry (name or file): path, window and GT under --data-root");
   sub->add_option("--data-root", a->data_root, "root folder of the datasets for --sequence-config");
@@ -94,6 +96,11 @@ CommandFn AddRunCommand(CLI::App& app) {
     }
     if (a->t_start == a->t_start) control.t_start_ns = t_first + SecToNs(a->t_start);
     if (a->t_end == a->t_end) control.t_end_ns = t_first + SecToNs(a->t_end);
+    if (a->duration == a->duration) {
+      TSB_ENSURE(a->duration > 0.0, UsageError, "--duration must be > 0, got {}", a->duration);
+      const int64_t begin = control.t_start_ns == std::numeric_limits<int64_t>::min() ? t_first : control.t_start_ns;
+      control.t_end_ns = std::min(control.t_end_ns, begin + SecToNs(a->duration));
+    }
 
     MakeDirs(a->out);
     WriteFileAtomic(JoinPath(a->out, "config.yaml"),
@@ -112,6 +119,11 @@ CommandFn AddRunCommand(CLI::App& app) {
 
     const RunMetrics m = ComputeRunMetrics(seq_name, cfg.options.method, summary, seq.gt, ApeOptions{});
     WriteTum(JoinPath(a->out, "trajectory.txt"), summary.trajectory_left);
+    if (seq.gt.has_value()) {
+      // The ground truth the APE was computed against, over the processed span (+-1 s), for plots.
+      const Trajectory gt_span = seq.gt->Slice(summary.t_begin_ns - kNsPerSec, summary.t_end_ns + kNsPerSec);
+      if (!gt_span.empty()) WriteTum(JoinPath(a->out, "groundtruth.txt"), gt_span);
+    }
     WriteFileAtomic(JoinPath(a->out, "timing.csv"), summary.timer.ToCsv());
     WriteFileAtomic(JoinPath(a->out, "metrics.csv"), MetricsCsvHeader() + "\n" + MetricsCsvRow(m) + "\n");
 
