@@ -19,11 +19,25 @@ struct TrackingOptions {
   int batch_size = 300;                ///< points per mini-batch (BATCH_SIZE)
   int max_iterations = 10;             ///< LM iterations per tracking call (MAX_ITERATION)
   double huber_threshold = 50.0;       ///< Huber threshold on the negative-TS residual [0..255]
-  TrackingSolver solver = TrackingSolver::kEsvoMiniBatch;  ///< esvo_minibatch|full_lm
-  MotionPrior motion_prior = MotionPrior::kZero;          ///< initial guess (zero = ESVO)
+  /// esvo_minibatch (ESVO's Eigen-LM step per mini-batch) | full_lm (LM on all sampled points);
+  /// see tracker.hpp and the solver study in tests/tracking/tracking_solver_study.cpp.
+  TrackingSolver solver = TrackingSolver::kEsvoMiniBatch;
+  /// Initial guess the caller passes to Track() (zero = ESVO; PredictInitialPose implements both).
+  MotionPrior motion_prior = MotionPrior::kZero;
   double min_valid_fraction = 0.1;     ///< fewer valid projections than this fraction = lost
-  int min_points = 300;                ///< fewer reference points than this = lost (ESVO: BATCH_SIZE)
+  int min_points = 300;                ///< fewer sampled reference points than this = lost (ESVO: BATCH_SIZE)
   int border_px = 1;                   ///< projections closer to the border than this are invalid
+  /// Draw a fresh seeded sample of max_registration_points on every Track() call, as ESVO does
+  /// (RegProblemLM::setProblem re-shuffles on each call); false = one sample per reference map.
+  bool resample_each_call = true;
+  /// full_lm: add the positive part of the second-order term sum_i r_i d^2 r_i / d theta^2 of the
+  /// Huber inliers (image Hessian of the negative TS) to the Gauss-Newton matrix; false = plain
+  /// Gauss-Newton (J^T W J).
+  bool second_order = true;
+  double lm_ftol = 1e-3;   ///< esvo_minibatch: Eigen LM ftol (ESVO 1e-3)
+  double lm_xtol = 1e-3;   ///< esvo_minibatch: Eigen LM xtol (ESVO 1e-3; status 2/3 ends the solve)
+  /// full_lm: an accepted step that moves no valid projection by more than this ends the solve [px].
+  double min_step_px = 0.01;
 
   template <class V>
   void Visit(V& v) {
@@ -36,6 +50,11 @@ struct TrackingOptions {
     v("min_valid_fraction", min_valid_fraction);
     v("min_points", min_points);
     v("border_px", border_px);
+    v("resample_each_call", resample_each_call);
+    v("second_order", second_order);
+    v("lm_ftol", lm_ftol);
+    v("lm_xtol", lm_xtol);
+    v("min_step_px", min_step_px);
   }
   void Check(const std::string& path) const;
 };

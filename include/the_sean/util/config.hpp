@@ -189,7 +189,8 @@ void CheckOptions(const T& options, const std::string& path = "") {
   copy.Visit(v);
 }
 
-/// Overlays the YAML mapping `node` (section path `path`) onto `options`, then checks them.
+/// Overlays the YAML mapping `node` (section path `path`) onto `options` (strict keys and types;
+/// value ranges are validated separately by CheckOptions once all layers are applied).
 template <typename T>
 void LoadOptions(const YAML::Node& node, T* options, const std::string& path = "") {
   YamlLoader loader(node, path);
