@@ -1,5 +1,7 @@
 #include "the_sean/trigger/policies.hpp"
 
+#include "the_sean/trigger/sean_policy.hpp"
+
 namespace the_sean {
 
 const EnumNames<PolicyKind>& PolicyKindNames() {
@@ -65,9 +67,9 @@ std::unique_ptr<TriggerPolicy> MakeTriggerPolicy(const TriggerOptions& options, 
     case PolicyKind::kEventCount:
       return std::make_unique<EventCountPolicy>(options.event_count);
     case PolicyKind::kSean:
-      break;
+      return std::make_unique<SeanPolicy>(options.sean, options.sean_scope, options.fixed, context);
   }
-  TSB_THROW(NotImplementedError, "trigger policy 'sean' is not implemented yet");
+  TSB_THROW(InternalError, "unknown trigger policy kind {}", static_cast<int>(options.policy));
 }
 
 }  // namespace the_sean

@@ -1,0 +1,513 @@
+#include "the_sean/trigger/sean_network.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "the_sean/util/error.hpp"
+#include "the_sean/util/rng.hpp"
+
+namespace the_sean {
+
+namespace {
+const SeanNetworkOptions& Checked(const SeanNetworkOptions& o) {
+  CheckOptions(o, "sean.network");
+  return o;
+}
+}  // namespace
+
+int SeanCellPx(const SeanNetworkOptions& o, int width, int height) {
+  if (o.cell_px > 0) return o.cell_px;
+  return static_cast<int64_t>(width) * height <= 346LL * 260LL ? 8 : 16;
+}
+
+double Logistic(double x) { return 1.0 / (1.0 + std::exp(-x)); }
+
+double SigmoidSurrogateGrad(double x, double alpha) {
+  const double s = Logistic(alpha * x);
+  return alpha * s * (1.0 - s);
+}
+
+// ---------------------------------------------------------------------------------------------
+// SeanGrad
+
+void SeanGrad::Reset(int rows, int hidden, int head_cols) {
+  hidden_ = hidden;
+  slot_.assign(static_cast<std::size_t>(rows), -1);
+  gain_slot_.assign(static_cast<std::size_t>(rows), -1);
+  rows_.clear();
+  w_.clear();
+  gain_rows.clear();
+  gain.clear();
+  head_w = Eigen::MatrixXd::Zero(2, hidden);
+  head_b = Eigen::MatrixXd::Zero(2, head_cols);
+}
+
+void SeanGrad::Clear() {
+  for (int32_t r : rows_) slot_[r] = -1;
+  for (int32_t r : gain_rows) gain_slot_[r] = -1;
+  rows_.clear();
+  w_.clear();
+  gain_rows.clear();
+  gain.clear();
+  head_w.setZero();
+  head_b.setZero();
+}
+
+double* SeanGrad::Row(int32_t r) {
+  int32_t& s = slot_[r];
+  if (s < 0) {
+    s = static_cast<int32_t>(rows_.size());
+    rows_.push_back(r);
+    w_.resize(w_.size() + hidden_, 0.0);
+  }
+  return w_.data() + static_cast<std::size_t>(s) * hidden_;
+}
+
+double SeanGrad::SquaredNorm() const {
+  double n = head_w.squaredNorm() + head_b.squaredNorm();
+  for (double x : w_) n += x * x;
+  for (double x : gain) n += x * x;
+  return n;
+}
+
+void SeanGrad::Scale(double f) {
+  head_w *= f;
+  head_b *= f;
+  for (double& x : w_) x *= f;
+  for (double& x : gain) x *= f;
+}
+
+// ---------------------------------------------------------------------------------------------
+// SeanNetwork
+
+SeanInputLayout::SeanInputLayout(const SeanNetworkOptions& options, int width, int height)
+    : width_(width), height_(height) {
+  TSB_ENSURE(width > 0 && height > 0, ConfigError, "SEAN network: sensor size {}x{} must be positive", width,
+             height);
+  TSB_ENSURE(options.cell_px >= 0, ConfigError, "invalid option sean.network.cell_px = {}: must be >= 0",
+             options.cell_px);
+  cell_px_ = SeanCellPx(options, width, height);
+  cells_x_ = (width + cell_px_ - 1) / cell_px_;
+  cells_y_ = (height + cell_px_ - 1) / cell_px_;
+  channels_ = options.split_polarity ? 2 : 1;
+  step_ns_ = static_cast<int64_t>(options.step_us) * 1000;
+  slot_.assign(static_cast<std::size_t>(num_neurons()), -1);
+}
+
+int32_t SeanInputLayout::NeuronOf(int x, int y, int polarity) const {
+  const int32_t cell = (y / cell_px_) * cells_x_ + x / cell_px_;
+  return channels_ == 2 ? cell * 2 + (polarity ? 1 : 0) : cell;
+}
+
+SeanNetwork::SeanNetwork(const SeanNetworkOptions& options, int width, int height, uint64_t seed)
+    : options_(Checked(options)), layout_(options, width, height) {
+  options_.cell_px = SeanCellPx(options, width, height);
+  n_inputs_ = layout_.num_neurons();
+  n_rows_ = n_inputs_ + (options_.idle_input_ticks > 0 ? 1 : 0);
+  m_ = options_.hidden;
+
+  Rng rng(HashKeys(seed, 0x5ea17e7ULL));
+  const double bound = 1.0 / std::sqrt(static_cast<double>(n_rows_));
+  w_.resize(static_cast<std::size_t>(n_rows_) * m_);
+  for (double& x : w_) x = rng.Uniform(-bound, bound);
+  if (options_.head == SeanHead::kPaper) {
+    head_w_.resize(2, m_);
+    head_b_.resize(2, m_);
+    for (int a = 0; a < 2; ++a) {
+      for (int j = 0; j < m_; ++j) head_w_(a, j) = rng.Uniform(-1.0, 1.0);
+    }
+    for (int a = 0; a < 2; ++a) {
+      for (int j = 0; j < m_; ++j) head_b_(a, j) = rng.Uniform(-1.0, 1.0);
+    }
+  } else {
+    const double b2 = 1.0 / std::sqrt(static_cast<double>(m_));
+    head_w_.resize(2, m_);
+    head_b_.resize(2, 1);
+    for (int a = 0; a < 2; ++a) {
+      for (int j = 0; j < m_; ++j) head_w_(a, j) = rng.Uniform(-b2, b2);
+    }
+    for (int a = 0; a < 2; ++a) head_b_(a, 0) = rng.Uniform(-b2, b2);
+  }
+  if (options_.learn_input_gain) gains_.assign(static_cast<std::size_t>(n_inputs_), options_.input_gain);
+  dirty_flag_.assign(static_cast<std::size_t>(n_rows_), 0);
+  batch_slot_.assign(static_cast<std::size_t>(n_rows_), -1);
+}
+
+std::vector<double> SeanNetwork::KappaCoefficients(int steps) const {
+  std::vector<double> c(static_cast<std::size_t>(steps));
+  const double beta = 1.0 - 1.0 / options_.tau_li;
+  double v = 1.0 / options_.tau_li;
+  for (int t = steps - 1; t >= 0; --t) {
+    c[t] = v;
+    v *= beta;
+  }
+  return c;
+}
+
+SeanCounts SeanInputLayout::Count(const EventArray& events, std::size_t begin, std::size_t end, int64_t t_end_ns,
+                                  int steps) const {
+  TSB_ENSURE(steps >= 1 && steps <= 10000, ConfigError, "SEAN: {} network steps per decision window (allowed 1..10000)",
+             steps);
+  TSB_ENSURE(begin <= end && end <= events.size(), InternalError, "SEAN: event range [{}, {}) of {} events", begin, end,
+             events.size());
+  const int64_t step_ns = step_ns_;
+  const int64_t t0 = t_end_ns - static_cast<int64_t>(steps) * step_ns;
+  SeanCounts c;
+  c.steps = steps;
+  c.n_events = static_cast<int64_t>(end - begin);
+  // Pass 1: active neurons in order of first event, dense local counts [active x T].
+  for (std::size_t e = begin; e < end; ++e) {
+    const int x = events.x[e], y = events.y[e];
+    TSB_ENSURE(x < width_ && y < height_, DataError, "SEAN: event {} at ({}, {}) outside the {}x{} sensor", e, x, y,
+               width_, height_);
+    const int32_t n = NeuronOf(x, y, events.p[e]);
+    int32_t& s = slot_[n];
+    if (s < 0) {
+      s = static_cast<int32_t>(c.neuron.size());
+      c.neuron.push_back(n);
+      const std::size_t need = c.neuron.size() * static_cast<std::size_t>(steps);
+      if (local_.size() < need) local_.resize(std::max(need, 2 * local_.size()), 0.0f);
+    }
+    const int64_t d = events.t_ns[e] - t0;
+    int64_t k = d <= 0 ? 0 : (d + step_ns - 1) / step_ns - 1;
+    if (k >= steps) k = steps - 1;
+    local_[static_cast<std::size_t>(s) * steps + k] += 1.0f;
+  }
+  // Pass 2: sparse entries per neuron; clear the scratch.
+  c.offset.reserve(c.neuron.size() + 1);
+  c.offset.push_back(0);
+  for (std::size_t k = 0; k < c.neuron.size(); ++k) {
+    float* row = local_.data() + k * steps;
+    for (int t = 0; t < steps; ++t) {
+      if (row[t] != 0.0f) {
+        c.step.push_back(static_cast<int16_t>(t));
+        c.count.push_back(row[t]);
+        row[t] = 0.0f;
+      }
+    }
+    c.offset.push_back(static_cast<int32_t>(c.step.size()));
+    slot_[c.neuron[k]] = -1;
+  }
+  return c;
+}
+
+void SeanNetwork::Encode(const SeanCounts& counts, double idle, SeanTrace* trace, SeanLifTape* tape) const {
+  const int T = counts.steps;
+  if (coef_steps_ != T) {
+    coef_ = KappaCoefficients(T);
+    coef_steps_ = T;
+  }
+  const double inv_tau = 1.0 / options_.tau;
+  const double vr = options_.v_reset, vth = options_.v_threshold;
+  trace->row.clear();
+  trace->kappa.clear();
+  trace->n_spikes = 0;
+  trace->n_cell_steps = 0;
+  if (tape) {
+    tape->first.clear();
+    tape->offset.assign(1, 0);
+    tape->h.clear();
+    tape->s.clear();
+    tape->e.clear();
+  }
+  for (std::size_t k = 0; k < counts.active(); ++k) {
+    const int32_t n = counts.neuron[k];
+    const double g = Gain(n);
+    const int32_t e0 = counts.offset[k], e1 = counts.offset[k + 1];
+    const int first = counts.step[e0];
+    // Without a tape, steps after the last input cannot fire (see the file comment).
+    const int last = tape ? T - 1 : counts.step[e1 - 1];
+    double v = vr;  // V before `first` is exactly V_r
+    double kappa = 0.0;
+    int32_t e = e0;
+    if (tape) tape->first.push_back(first);
+    for (int t = first; t <= last; ++t) {
+      double c = 0.0;
+      if (e < e1 && counts.step[e] == t) c = counts.count[e++];
+      const double h = v + inv_tau * (-(v - vr) + g * c);  // eq. 8
+      const double s = (h - vth >= 0.0) ? 1.0 : 0.0;        // eq. 6, Theta(0) = 1
+      v = h * (1.0 - s) + vr * s;                           // eq. 7, hard reset
+      if (s != 0.0) {
+        kappa += coef_[t];
+        ++trace->n_spikes;
+      }
+      if (tape) {
+        tape->h.push_back(h);
+        tape->s.push_back(s);
+        tape->e.push_back(c);
+      }
+    }
+    trace->n_cell_steps += last - first + 1;
+    if (tape) tape->offset.push_back(static_cast<int32_t>(tape->h.size()));
+    if (kappa != 0.0) {
+      trace->row.push_back(n);
+      trace->kappa.push_back(kappa);
+    }
+  }
+  if (options_.idle_input_ticks > 0 && idle != 0.0) {
+    trace->row.push_back(n_inputs_);
+    trace->kappa.push_back(idle);
+  }
+}
+
+SeanState SeanNetwork::MakeState(std::shared_ptr<const SeanCounts> counts, double idle) const {
+  SeanState s;
+  s.counts = std::move(counts);
+  s.idle = idle;
+  Encode(*s.counts, idle, &s.trace);
+  return s;
+}
+
+double SeanNetwork::Act(double x) const {
+  return options_.activation == SeanActivation::kLogistic ? Logistic(x) : (x > 0.0 ? x : 0.0);
+}
+
+double SeanNetwork::ActGrad(double x, double act) const {
+  return options_.activation == SeanActivation::kLogistic ? act * (1.0 - act) : (x > 0.0 ? 1.0 : 0.0);
+}
+
+void SeanNetwork::Evaluate(const SeanTrace& trace, SeanEval* eval) const {
+  Eigen::VectorXd& v = eval->v;
+  v.setConstant(m_, options_.v_reset);
+  // V_j = V_r + sum_i kappa_i W_ij, four rows per pass over V (same order online and in replay).
+  // Eigen expressions: the build's -O2 does not auto-vectorize these loops.
+  const std::size_t n = trace.row.size();
+  std::size_t k = 0;
+  for (; k + 4 <= n; k += 4) {
+    v.noalias() += (trace.kappa[k] * RowMap(trace.row[k]) +
+                    trace.kappa[k + 1] * RowMap(trace.row[k + 1])) +
+                   (trace.kappa[k + 2] * RowMap(trace.row[k + 2]) +
+                    trace.kappa[k + 3] * RowMap(trace.row[k + 3]));
+  }
+  for (; k < n; ++k) v.noalias() += trace.kappa[k] * RowMap(trace.row[k]);
+  const double* vp = v.data();
+  eval->act.resize(2, m_);
+  if (options_.head == SeanHead::kPaper) {
+    for (int a = 0; a < 2; ++a) {
+      double q = 0.0;
+      for (int j = 0; j < m_; ++j) {
+        const double s = Act(head_w_(a, j) * vp[j] + head_b_(a, j));
+        eval->act(a, j) = s;
+        q += s;
+      }
+      eval->q[a] = q;
+    }
+  } else {
+    for (int j = 0; j < m_; ++j) {
+      eval->act(0, j) = Act(vp[j]);
+      eval->act(1, j) = 0.0;
+    }
+    for (int a = 0; a < 2; ++a) {
+      double q = head_b_(a, 0);
+      for (int j = 0; j < m_; ++j) q += head_w_(a, j) * eval->act(0, j);
+      eval->q[a] = q;
+    }
+  }
+}
+
+void SeanNetwork::Evaluate(const SeanState& state, SeanEval* eval, SeanTrace* scratch_trace,
+                           SeanLifTape* tape) const {
+  if (options_.learn_input_gain || tape) {
+    TSB_ASSERT(scratch_trace != nullptr);
+    Encode(*state.counts, state.idle, scratch_trace, tape);
+    Evaluate(*scratch_trace, eval);
+  } else {
+    Evaluate(state.trace, eval);
+  }
+}
+
+void SeanNetwork::ResetGrad(SeanGrad* grad) const { grad->Reset(n_rows_, m_, static_cast<int>(head_b_.cols())); }
+
+void SeanNetwork::BackwardHead(const SeanEval& eval, const std::array<double, 2>& dq, double weight, SeanGrad* grad,
+                               double* dv) const {
+  std::fill(dv, dv + m_, 0.0);
+  const Eigen::VectorXd& v = eval.v;
+  if (options_.head == SeanHead::kPaper) {
+    for (int a = 0; a < 2; ++a) {
+      if (dq[a] == 0.0) continue;
+      const double d = weight * dq[a];
+      for (int j = 0; j < m_; ++j) {
+        const double u = head_w_(a, j) * v[j] + head_b_(a, j);
+        const double du = d * ActGrad(u, eval.act(a, j));
+        grad->head_w(a, j) += du * v[j];
+        grad->head_b(a, j) += du;
+        dv[j] += du * head_w_(a, j);
+      }
+    }
+  } else {
+    for (int a = 0; a < 2; ++a) {
+      if (dq[a] == 0.0) continue;
+      const double d = weight * dq[a];
+      for (int j = 0; j < m_; ++j) {
+        grad->head_w(a, j) += d * eval.act(0, j);
+        dv[j] += d * head_w_(a, j);
+      }
+      grad->head_b(a, 0) += d;
+    }
+    for (int j = 0; j < m_; ++j) dv[j] *= ActGrad(v[j], eval.act(0, j));
+  }
+}
+
+void SeanNetwork::BackwardW(const SeanTrace& trace, const double* dv, SeanGrad* grad) const {
+  // dL/dW_ij = dL/dV_j kappa_i (closed-form BPTT through the LI layer).
+  const Eigen::Map<const Eigen::VectorXd> d(dv, m_);
+  for (std::size_t k = 0; k < trace.row.size(); ++k) {
+    Eigen::Map<Eigen::VectorXd>(grad->Row(trace.row[k]), m_).noalias() += trace.kappa[k] * d;
+  }
+}
+
+void SeanNetwork::BackwardGains(const SeanCounts& counts, const SeanLifTape& tape, const double* dv,
+                                SeanGrad* grad) const {
+  // dL/dS_t = (sum_j W_ij dL/dV_j) (1/tau_li) beta^(T-1-t), then the LIF backward.
+  TSB_ASSERT(options_.learn_input_gain && tape.first.size() == counts.active());
+  const std::vector<double> coef = KappaCoefficients(counts.steps);
+  std::vector<double> dl_ds;
+  for (std::size_t k = 0; k < counts.active(); ++k) {
+    const int32_t n = counts.neuron[k];
+    const double gsum = RowMap(n).dot(Eigen::Map<const Eigen::VectorXd>(dv, m_));
+    const int first = tape.first[k];
+    const int len = tape.offset[k + 1] - tape.offset[k];
+    dl_ds.resize(static_cast<std::size_t>(len));
+    for (int t = 0; t < len; ++t) dl_ds[t] = gsum * coef[first + t];
+    const int32_t o = tape.offset[k];
+    const double dg = LifBackward(tape.h.data() + o, tape.s.data() + o, tape.e.data() + o, dl_ds.data(), len, options_);
+    int32_t& s = grad->gain_slot_[n];
+    if (s < 0) {
+      s = static_cast<int32_t>(grad->gain_rows.size());
+      grad->gain_rows.push_back(n);
+      grad->gain.push_back(0.0);
+    }
+    grad->gain[s] += dg;
+  }
+}
+
+void SeanNetwork::Backward(const SeanTrace& trace, const SeanEval& eval, const std::array<double, 2>& dq,
+                           double weight, SeanGrad* grad, const SeanCounts* counts, const SeanLifTape* tape) const {
+  std::vector<double> dv(static_cast<std::size_t>(m_));
+  BackwardHead(eval, dq, weight, grad, dv.data());
+  BackwardW(trace, dv.data(), grad);
+  if (options_.learn_input_gain) {
+    TSB_ASSERT(counts != nullptr && tape != nullptr);
+    BackwardGains(*counts, *tape, dv.data(), grad);
+  }
+}
+
+void SeanNetwork::ApplyGradient(const SeanGrad& grad, double lr) {
+  for (std::size_t k = 0; k < grad.rows().size(); ++k) {
+    const int32_t r = grad.rows()[k];
+    Eigen::Map<Eigen::VectorXd> w(w_.data() + static_cast<std::size_t>(r) * m_, m_);
+    w -= lr * Eigen::Map<const Eigen::VectorXd>(grad.RowData(k), m_);
+    if (!dirty_flag_[r]) {
+      dirty_flag_[r] = 1;
+      dirty_rows_.push_back(r);
+    }
+  }
+  head_w_ -= lr * grad.head_w;
+  head_b_ -= lr * grad.head_b;
+  for (std::size_t k = 0; k < grad.gain_rows.size(); ++k) gains_[grad.gain_rows[k]] -= lr * grad.gain[k];
+}
+
+double SeanNetwork::ApplyBatchUpdate(const std::vector<const SeanTrace*>& traces, const std::vector<double>& dv,
+                                     SeanGrad* grad, double lr, double max_norm, std::size_t* union_rows) {
+  const std::size_t nb = traces.size();
+  TSB_ASSERT(dv.size() == nb * static_cast<std::size_t>(m_));
+  // Rows of the union of the traces, entries (sample, kappa) in sample order (CSR).
+  batch_rows_.clear();
+  for (std::size_t b = 0; b < nb; ++b) {
+    for (int32_t r : traces[b]->row) {
+      int32_t& s = batch_slot_[r];
+      if (s < 0) {
+        s = static_cast<int32_t>(batch_rows_.size());
+        batch_rows_.push_back(r);
+        batch_count_.push_back(0);
+      }
+      ++batch_count_[s];
+    }
+  }
+  const std::size_t nr = batch_rows_.size();
+  if (union_rows) *union_rows = nr;
+  batch_offset_.assign(nr + 1, 0);
+  for (std::size_t k = 0; k < nr; ++k) batch_offset_[k + 1] = batch_offset_[k] + batch_count_[k];
+  batch_sample_.resize(static_cast<std::size_t>(batch_offset_[nr]));
+  batch_kappa_.resize(batch_sample_.size());
+  for (std::size_t k = 0; k < nr; ++k) batch_count_[k] = batch_offset_[k];  // fill cursor
+  for (std::size_t b = 0; b < nb; ++b) {
+    const SeanTrace& t = *traces[b];
+    for (std::size_t e = 0; e < t.row.size(); ++e) {
+      const int32_t pos = batch_count_[batch_slot_[t.row[e]]]++;
+      batch_sample_[pos] = static_cast<int32_t>(b);
+      batch_kappa_[pos] = t.kappa[e];
+    }
+  }
+  // Gradient rows g_i = sum_b kappa_bi dv_b (row-contiguous buffer), their squared norm, the step.
+  batch_acc_.resize(nr * static_cast<std::size_t>(m_));
+  double norm2 = grad->head_w.squaredNorm() + grad->head_b.squaredNorm();
+  for (double g : grad->gain) norm2 += g * g;
+  auto dvb = [&](int32_t e) {
+    return Eigen::Map<const Eigen::VectorXd>(dv.data() + static_cast<std::size_t>(batch_sample_[e]) * m_, m_);
+  };
+  for (std::size_t k = 0; k < nr; ++k) {
+    Eigen::Map<Eigen::VectorXd> acc(batch_acc_.data() + k * m_, m_);
+    acc.setZero();
+    int32_t e = batch_offset_[k];
+    const int32_t e1 = batch_offset_[k + 1];
+    for (; e + 4 <= e1; e += 4) {
+      acc.noalias() += (batch_kappa_[e] * dvb(e) + batch_kappa_[e + 1] * dvb(e + 1)) +
+                       (batch_kappa_[e + 2] * dvb(e + 2) + batch_kappa_[e + 3] * dvb(e + 3));
+    }
+    for (; e < e1; ++e) acc.noalias() += batch_kappa_[e] * dvb(e);
+    norm2 += acc.squaredNorm();
+  }
+  const double norm = std::sqrt(norm2);
+  const double step = lr * ((max_norm > 0.0 && norm > max_norm) ? max_norm / norm : 1.0);
+  for (std::size_t k = 0; k < nr; ++k) {
+    const int32_t r = batch_rows_[k];
+    Eigen::Map<Eigen::VectorXd>(w_.data() + static_cast<std::size_t>(r) * m_, m_) -=
+        step * Eigen::Map<const Eigen::VectorXd>(batch_acc_.data() + k * m_, m_);
+    if (!dirty_flag_[r]) {
+      dirty_flag_[r] = 1;
+      dirty_rows_.push_back(r);
+    }
+    batch_slot_[r] = -1;
+  }
+  batch_count_.clear();
+  head_w_ -= step * grad->head_w;
+  head_b_ -= step * grad->head_b;
+  for (std::size_t k = 0; k < grad->gain_rows.size(); ++k) gains_[grad->gain_rows[k]] -= step * grad->gain[k];
+  return norm;
+}
+
+void SeanNetwork::CopyFrom(SeanNetwork& src) {
+  TSB_ASSERT(src.w_.size() == w_.size() && src.m_ == m_);
+  if (src.all_dirty_) {
+    w_ = src.w_;
+  } else {
+    for (int32_t r : src.dirty_rows_) {
+      std::copy_n(src.w_.data() + static_cast<std::size_t>(r) * m_, m_, w_.data() + static_cast<std::size_t>(r) * m_);
+    }
+  }
+  for (int32_t r : src.dirty_rows_) src.dirty_flag_[r] = 0;
+  src.dirty_rows_.clear();
+  src.all_dirty_ = false;
+  head_w_ = src.head_w_;
+  head_b_ = src.head_b_;
+  gains_ = src.gains_;
+}
+
+double LifBackward(const double* h, const double* s, const double* c, const double* dl_ds, int n,
+                   const SeanNetworkOptions& o) {
+  const double inv_tau = 1.0 / o.tau, keep = 1.0 - 1.0 / o.tau;
+  double dl_dv = 0.0;  // dL/dV_t from step t+1; V of the last step is not used
+  double dg = 0.0;
+  for (int t = n - 1; t >= 0; --t) {
+    const double sg = SigmoidSurrogateGrad(h[t] - o.v_threshold, o.surrogate_alpha);
+    const double dv_dh = (1.0 - s[t]) + (o.v_reset - h[t]) * sg;
+    const double dl_dh = dl_ds[t] * sg + dl_dv * dv_dh;
+    dg += dl_dh * inv_tau * c[t];
+    dl_dv = dl_dh * keep;
+  }
+  return dg;
+}
+
+}  // namespace the_sean

@@ -1,0 +1,468 @@
+#include "the_sean/trigger/sean_agent.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+
+#include "sean_test_utils.hpp"
+
+namespace the_sean {
+namespace {
+
+using testing::ToyRateStream;
+
+std::shared_ptr<const SeanState> DummyState(int id) {
+  auto c = std::make_shared<SeanCounts>();
+  c->steps = 10;
+  c->offset = {0};
+  c->n_events = id;
+  auto s = std::make_shared<SeanState>();
+  s->counts = c;
+  return s;
+}
+
+TEST(SeanReplay, RingOverwritesOldest) {
+  SeanReplay r(3);
+  for (int i = 0; i < 5; ++i) r.Push(SeanTransition{DummyState(i), DummyState(i + 1), i % 2, double(i)});
+  ASSERT_EQ(r.size(), 3u);
+  EXPECT_EQ(r.at(0).reward, 2.0);
+  EXPECT_EQ(r.at(1).reward, 3.0);
+  EXPECT_EQ(r.at(2).reward, 4.0);
+  EXPECT_EQ(r.at(2).s->counts->n_events, 4);
+}
+
+TEST(SeanReplay, DefaultCapacityRule) {
+  EXPECT_EQ(SeanDefaultReplayCapacity(346, 260), 100);
+  EXPECT_EQ(SeanDefaultReplayCapacity(240, 180), 100);
+  EXPECT_EQ(SeanDefaultReplayCapacity(640, 480), 10);
+  EXPECT_EQ(SeanDefaultReplayCapacity(347, 260), 10);
+}
+
+/// Chi-square statistic of counts against the uniform distribution.
+double ChiSquare(const std::vector<int>& counts) {
+  double total = 0;
+  for (int c : counts) total += c;
+  const double e = total / counts.size();
+  double x2 = 0;
+  for (int c : counts) x2 += (c - e) * (c - e) / e;
+  return x2;
+}
+
+TEST(SeanReplay, SamplesWithReplacementWhileSmallerThanBatch) {
+  SeanReplay r(100);
+  for (int i = 0; i < 10; ++i) r.Push(SeanTransition{DummyState(i), DummyState(i), 0, 0.0});
+  Rng rng(42);
+  std::vector<int> freq(10, 0), idx;
+  for (int k = 0; k < 2000; ++k) {
+    r.Sample(32, &rng, &idx);
+    ASSERT_EQ(idx.size(), 32u);
+    for (int i : idx) {
+      ASSERT_GE(i, 0);
+      ASSERT_LT(i, 10);
+      ++freq[i];
+    }
+  }
+  // 64000 draws over 10 bins: chi-square with 9 dof, P(X > 27.9) = 0.001
+  EXPECT_LT(ChiSquare(freq), 27.9);
+  // i.i.d. draws: two positions of a batch hold the same index with probability 1/10
+  int same = 0, pairs = 0;
+  for (int k = 0; k < 500; ++k) {
+    r.Sample(32, &rng, &idx);
+    for (int b = 0; b + 1 < 32; b += 2) {
+      same += idx[b] == idx[b + 1];
+      ++pairs;
+    }
+  }
+  EXPECT_NEAR(double(same) / pairs, 0.1, 4 * std::sqrt(0.09 / pairs));
+  // same seed, same indices; another seed, others
+  Rng a(7), b(7), c(8);
+  std::vector<int> ia, ib, ic;
+  r.Sample(32, &a, &ia);
+  r.Sample(32, &b, &ib);
+  r.Sample(32, &c, &ic);
+  EXPECT_EQ(ia, ib);
+  EXPECT_NE(ia, ic);
+}
+
+TEST(SeanReplay, SamplesWithoutReplacementOnceLargeEnough) {
+  SeanReplay r(100);
+  for (int i = 0; i < 100; ++i) r.Push(SeanTransition{DummyState(i), DummyState(i), 0, 0.0});
+  Rng rng(3);
+  std::vector<int> freq(100, 0), idx;
+  for (int k = 0; k < 1000; ++k) {
+    r.Sample(32, &rng, &idx);
+    std::vector<int> sorted = idx;
+    std::sort(sorted.begin(), sorted.end());
+    ASSERT_EQ(std::unique(sorted.begin(), sorted.end()), sorted.end()) << "duplicate index";
+    for (int i : idx) ++freq[i];
+  }
+  // 32000 draws over 100 bins (marginally uniform): 99 dof, P(X > 148.2) = 0.001
+  EXPECT_LT(ChiSquare(freq), 148.2);
+}
+
+TEST(SeanSchedule, EpsilonLinearAndMultiplicative) {
+  SeanLearnOptions o;  // 0.8, 0.001 per step, linear, floor 0.01
+  EXPECT_DOUBLE_EQ(SeanEpsilon(o, 0), 0.8);
+  EXPECT_NEAR(SeanEpsilon(o, 1), 0.799, 1e-15);
+  EXPECT_NEAR(SeanEpsilon(o, 500), 0.3, 1e-12);
+  EXPECT_NEAR(SeanEpsilon(o, 790), 0.01, 1e-12);
+  EXPECT_DOUBLE_EQ(SeanEpsilon(o, 795), 0.01);
+  EXPECT_DOUBLE_EQ(SeanEpsilon(o, 100000), 0.01);
+  o.epsilon_min = 0.0;
+  EXPECT_DOUBLE_EQ(SeanEpsilon(o, 800), 0.0);
+  EXPECT_DOUBLE_EQ(SeanEpsilon(o, 900), 0.0);
+  o.epsilon_schedule = SeanEpsilonDecay::kMultiplicative;
+  EXPECT_NEAR(SeanEpsilon(o, 1), 0.8 * 0.999, 1e-15);
+  EXPECT_NEAR(SeanEpsilon(o, 2771), 0.8 * std::pow(0.999, 2771), 1e-15);
+  EXPECT_NEAR(SeanEpsilon(o, 2771), 0.05, 1e-3);  // research/sean.md 1.2
+}
+
+TEST(SeanSchedule, AgentEpsilonDecaysPerTrainingStep) {
+  SeanNetworkOptions no;
+  SeanLearnOptions lo;
+  SeanAgent agent(no, lo, 64, 48, 1);
+  ToyRateStream stream(5, 64, 48, 80, 20);
+  EventArray ev;
+  int64_t t = 0;
+  for (int k = 0; k < 12; ++k) {
+    stream.Next(&ev, &t);
+    const auto d = agent.Decide(agent.MakeState(std::make_shared<SeanCounts>(agent.network().Count(ev, 0, ev.size(), t, 10))));
+    // first decision: nothing to learn from yet; from the second on one training step per decision,
+    // run before the action is chosen
+    EXPECT_EQ(agent.training_steps(), k);
+    EXPECT_NEAR(d.epsilon, std::max(0.01, 0.8 - 0.001 * agent.training_steps()), 1e-12);
+    agent.Reward(1.0, d.on);
+  }
+  lo.train_every_ticks = 3;  // decisions 3, 6, 9, ... train
+  SeanAgent sparse(no, lo, 64, 48, 1);
+  for (int k = 0; k < 12; ++k) {
+    stream.Next(&ev, &t);
+    const auto d = sparse.Decide(sparse.MakeState(std::make_shared<SeanCounts>(sparse.network().Count(ev, 0, ev.size(), t, 10))));
+    EXPECT_EQ(sparse.training_steps(), k / 3);
+    EXPECT_EQ(std::isnan(sparse.last_loss()), k == 0 || k % 3 != 0);
+    sparse.Reward(1.0, d.on);
+  }
+}
+
+TEST(SeanSchedule, EpsilonGreedyExploresWithProbabilityEpsilon) {
+  SeanNetworkOptions no;
+  no.cell_px = 8;
+  SeanLearnOptions lo;
+  lo.epsilon_start = 0.3;
+  lo.epsilon_decay = 0.0;
+  lo.epsilon_min = 0.0;
+  lo.train_every_ticks = 1000000;  // no training: the greedy action is fixed per state
+  SeanAgent agent(no, lo, 64, 48, 8);
+  ToyRateStream stream(9, 64, 48, 100, 30);
+  EventArray ev;
+  int64_t t = 0;
+  int explored = 0, explored_on = 0, n = 4000;
+  for (int k = 0; k < n; ++k) {
+    stream.Next(&ev, &t);
+    const auto s = agent.MakeState(std::make_shared<SeanCounts>(agent.network().Count(ev, 0, ev.size(), t, 10)));
+    const auto d = agent.Decide(s);
+    EXPECT_DOUBLE_EQ(d.epsilon, 0.3);
+    if (d.explored) {
+      ++explored;
+      explored_on += d.on;
+    } else {
+      EXPECT_EQ(d.on, d.q_on >= d.q_off);  // greedy: a = Theta(Q_ON - Q_OFF)
+    }
+    agent.Reward(0.0, d.on);
+  }
+  EXPECT_NEAR(double(explored) / n, 0.3, 4 * std::sqrt(0.21 / n));
+  EXPECT_NEAR(double(explored_on) / explored, 0.5, 4 * std::sqrt(0.25 / explored));
+}
+
+TEST(SeanLoss, HuberAndSquaredError) {
+  SeanLearnOptions o;
+  double d = 0;
+  EXPECT_DOUBLE_EQ(SeanLoss(o, 0.5, &d), 0.125);
+  EXPECT_DOUBLE_EQ(d, 0.5);
+  EXPECT_DOUBLE_EQ(SeanLoss(o, -3.0, &d), 2.5);
+  EXPECT_DOUBLE_EQ(d, -1.0);
+  o.huber_delta = 2.0;
+  EXPECT_DOUBLE_EQ(SeanLoss(o, 3.0, &d), 4.0);
+  EXPECT_DOUBLE_EQ(d, 2.0);
+  o.loss = SeanLoss::kMse;
+  EXPECT_DOUBLE_EQ(SeanLoss(o, -3.0, &d), 9.0);
+  EXPECT_DOUBLE_EQ(d, -6.0);
+  for (auto kind : {SeanLoss::kHuber, SeanLoss::kMse}) {
+    o.loss = kind;
+    for (double x : {-2.7, -0.4, 0.3, 1.9, 3.3}) {
+      double dd = 0, tmp = 0;
+      SeanLoss(o, x, &dd);
+      const double h = 1e-6;
+      EXPECT_NEAR(dd, (SeanLoss(o, x + h, &tmp) - SeanLoss(o, x - h, &tmp)) / (2 * h), 1e-6);
+    }
+  }
+}
+
+/// Agent with a filled replay from a toy stream (rewards random).
+std::unique_ptr<SeanAgent> FilledAgent(const SeanNetworkOptions& no, const SeanLearnOptions& lo, int n, uint64_t seed) {
+  auto agent = std::make_unique<SeanAgent>(no, lo, 40, 30, seed);
+  ToyRateStream stream(seed, 40, 30, 120, 30);
+  Rng rng(seed + 1);
+  EventArray ev;
+  int64_t t = 0;
+  for (int k = 0; k <= n; ++k) {
+    stream.Next(&ev, &t);
+    auto counts = std::make_shared<SeanCounts>(agent->network().Count(ev, 0, ev.size(), t, 10));
+    const auto d = agent->Decide(agent->MakeState(counts));
+    agent->Reward(rng.Uniform(-1.5, 1.5), d.on);
+  }
+  return agent;
+}
+
+TEST(SeanAgent, BatchGradientMatchesFiniteDifferences) {
+  for (auto loss : {SeanLoss::kHuber, SeanLoss::kMse}) {
+    SeanNetworkOptions no;
+    no.hidden = 8;
+    no.cell_px = 4;
+    SeanLearnOptions lo;
+    lo.loss = loss;
+    lo.discount = 0.6;  // target network in the targets (held fixed by the derivative)
+    lo.reward_scale = 0.5;
+    auto agent = FilledAgent(no, lo, 12, 21);
+    const std::vector<int> idx = {0, 3, 3, 5, 7, 7, 7, 9};  // duplicates weigh by multiplicity
+    SeanGrad g;
+    agent->network().ResetGrad(&g);
+    const double batch_loss = agent->BatchLossAndGradient(idx, &g);
+    // the loss is the mean over the B indices of l(Q(s, a) - y), y = r' + discount max Q_target(s')
+    double expect = 0.0;
+    for (int i : idx) {
+      const SeanTransition& t = agent->replay().at(i);
+      SeanEval e, et;
+      agent->network().Evaluate(t.s->trace, &e);
+      agent->target()->Evaluate(t.s_next->trace, &et);
+      const double y = (1 - lo.discount) * agent->QZero() + lo.reward_scale * t.reward + lo.discount * std::max(et.q[0], et.q[1]);
+      double d = 0;
+      expect += SeanLoss(lo, e.q[t.action] - y, &d) / idx.size();
+    }
+    EXPECT_NEAR(batch_loss, expect, 1e-12 * expect);
+    SeanGrad scratch;
+    agent->network().ResetGrad(&scratch);
+    auto loss_fn = [&]() { return agent->BatchLossAndGradient(idx, &scratch); };
+    SeanNetwork& net = agent->network();
+    const double h = 1e-6;
+    int checked = 0;
+    for (int a = 0; a < 2; ++a) {
+      for (int j = 0; j < net.hidden(); ++j) {
+        for (Eigen::MatrixXd* p : {&net.head_w(), &net.head_b()}) {
+          double& x = (*p)(a, j);
+          const double x0 = x;
+          x = x0 + h;
+          const double lp = loss_fn();
+          x = x0 - h;
+          const double lm = loss_fn();
+          x = x0;
+          const double analytic = (p == &net.head_w()) ? g.head_w(a, j) : g.head_b(a, j);
+          EXPECT_NEAR(analytic, (lp - lm) / (2 * h), 1e-6 + 1e-5 * std::abs(analytic));
+          ++checked;
+        }
+      }
+    }
+    for (std::size_t k = 0; k < g.rows().size(); k += 3) {
+      const int32_t r = g.rows()[k];
+      for (int j = 0; j < net.hidden(); j += 2) {
+        double& w = net.W(r, j);
+        const double w0 = w, wp = w0 + 1e-6, wm = w0 - 1e-6;
+        w = wp;
+        const double lp = loss_fn();
+        w = wm;
+        const double lm = loss_fn();
+        w = w0;
+        const double fd = (lp - lm) / (wp - wm);
+        EXPECT_NEAR(g.RowData(k)[j], fd, 1e-6 + 1e-5 * std::abs(fd));
+        ++checked;
+      }
+    }
+    EXPECT_GT(checked, 60);
+  }
+}
+
+TEST(SeanAgent, FusedUpdateEqualsMaterialisedGradientStep) {
+  SeanNetworkOptions no;
+  no.hidden = 16;
+  no.cell_px = 4;
+  SeanLearnOptions lo;
+  lo.grad_clip_norm = 0.05;  // small, so clipping is active
+  auto agent = FilledAgent(no, lo, 20, 4);
+  SeanNetwork copy = agent->network();
+  // the fused step of TrainStep() on indices the agent samples: reproduce them with its RNG state
+  // is not possible from outside, so compare on fixed indices through the public pieces.
+  const std::vector<int> idx = {1, 1, 2, 4, 8, 8, 13, 17};
+  SeanGrad g;
+  agent->network().ResetGrad(&g);
+  agent->BatchLossAndGradient(idx, &g);
+  const double norm = std::sqrt(g.SquaredNorm());
+  ASSERT_GT(norm, lo.grad_clip_norm);
+  g.Scale(lo.grad_clip_norm / norm);
+  copy.ApplyGradient(g, lo.learning_rate);
+  // fused: head/gain gradient + per-sample dv, W gradient not materialised
+  std::vector<const SeanTrace*> traces;
+  std::vector<double> dv;
+  SeanGrad head;
+  agent->network().ResetGrad(&head);
+  head.Clear();
+  std::vector<int> sorted = idx;
+  for (std::size_t k = 0; k < sorted.size();) {
+    std::size_t k2 = k;
+    while (k2 < sorted.size() && sorted[k2] == sorted[k]) ++k2;
+    const SeanTransition& t = agent->replay().at(sorted[k]);
+    SeanEval e;
+    agent->network().Evaluate(t.s->trace, &e);
+    double dl = 0;
+    SeanLoss(lo, e.q[t.action] - (agent->QZero() + lo.reward_scale * t.reward), &dl);
+    std::array<double, 2> dq{0, 0};
+    dq[t.action] = dl;
+    dv.resize(dv.size() + no.hidden);
+    agent->network().BackwardHead(e, dq, double(k2 - k) / idx.size(), &head, dv.data() + dv.size() - no.hidden);
+    traces.push_back(&t.s->trace);
+    k = k2;
+  }
+  const double fused_norm = agent->network().ApplyBatchUpdate(traces, dv, &head, lo.learning_rate, lo.grad_clip_norm);
+  EXPECT_NEAR(fused_norm, norm, 1e-12 * norm);
+  const SeanNetwork& a = agent->network();
+  double max_diff = 0;
+  for (int r = 0; r < a.num_rows(); ++r) {
+    for (int j = 0; j < a.hidden(); ++j) max_diff = std::max(max_diff, std::abs(a.W(r, j) - copy.W(r, j)));
+  }
+  EXPECT_LT(max_diff, 1e-15);  // the same step up to rounding
+  EXPECT_LT((a.head_w() - copy.head_w()).cwiseAbs().maxCoeff(), 1e-14);
+  EXPECT_LT((a.head_b() - copy.head_b()).cwiseAbs().maxCoeff(), 1e-14);
+}
+
+TEST(SeanAgent, TargetNetworkSyncsEveryKSteps) {
+  SeanNetworkOptions no;
+  no.hidden = 8;
+  no.cell_px = 4;
+  SeanLearnOptions lo;
+  lo.discount = 0.5;
+  lo.target_sync_steps = 3;
+  auto agent = FilledAgent(no, lo, 6, 2);  // 6 training steps so far (two syncs)
+  ASSERT_EQ(agent->training_steps(), 6);
+  ASSERT_NE(agent->target(), nullptr);
+  EXPECT_EQ((agent->target()->head_w() - agent->network().head_w()).norm(), 0.0);
+  const Eigen::MatrixXd before = agent->target()->head_w();
+  agent->TrainStep();
+  agent->TrainStep();
+  EXPECT_EQ((agent->target()->head_w() - before).norm(), 0.0);   // untouched between syncs
+  EXPECT_GT((agent->network().head_w() - before).norm(), 0.0);  // online moved
+  agent->TrainStep();                                             // step 9: sync
+  EXPECT_EQ((agent->target()->head_w() - agent->network().head_w()).norm(), 0.0);
+  for (int r = 0; r < agent->network().num_rows(); ++r) {
+    for (int j = 0; j < no.hidden; ++j) ASSERT_EQ(agent->target()->W(r, j), agent->network().W(r, j));
+  }
+  lo.discount = 0.0;  // no bootstrap -> no target network
+  EXPECT_EQ(SeanAgent(no, lo, 40, 30, 1).target(), nullptr);
+}
+
+struct ToyResult {
+  double greedy_accuracy;
+  double q_gap_high, q_gap_low;  // mean Q_ON - Q_OFF on high / low ticks (greedy evaluation)
+};
+
+/// Contextual toy problem with a known best policy: reward +1 for ON on high-rate ticks, -1 for ON
+/// on low-rate ticks, 0 for OFF (best: ON iff the rate is high). Trains online for `train` ticks,
+/// then measures the greedy policy on 400 further ticks without learning.
+ToyResult RunToy(const SeanNetworkOptions& no, const SeanLearnOptions& lo, int width, int height, double high,
+                 double low, int train, uint64_t seed) {
+  SeanAgent agent(no, lo, width, height, seed);
+  ToyRateStream stream(HashKeys(seed, 77), width, height, high, low);
+  EventArray ev;
+  int64_t t = 0;
+  auto state = [&](bool* is_high) {
+    *is_high = stream.Next(&ev, &t);
+    return agent.MakeState(std::make_shared<SeanCounts>(agent.network().Count(ev, 0, ev.size(), t, 10)));
+  };
+  for (int k = 0; k < train; ++k) {
+    bool h = false;
+    const auto d = agent.Decide(state(&h));
+    agent.Reward(d.on ? (h ? 1.0 : -1.0) : 0.0, d.on);
+  }
+  ToyResult r{0, 0, 0};
+  int n_high = 0, correct = 0;
+  const int n_eval = 400;
+  for (int k = 0; k < n_eval; ++k) {
+    bool h = false;
+    const auto s = state(&h);
+    const SeanAgentDecision d = agent.Greedy(*s);
+    correct += (d.on == h);
+    (h ? r.q_gap_high : r.q_gap_low) += d.q_on - d.q_off;
+    n_high += h;
+  }
+  r.greedy_accuracy = double(correct) / n_eval;
+  r.q_gap_high /= std::max(1, n_high);
+  r.q_gap_low /= std::max(1, n_eval - n_high);
+  return r;
+}
+
+TEST(SeanAgent, LearnsRateToyWithinFewHundredSteps) {
+  // 346x260 sensor, 1000 vs 250 events per 10 ms tick, default options, 300 training steps
+  // (epsilon still 0.5). Measured greedy accuracy on 400 held-out ticks: 1.000 for seeds 1, 2, 3.
+  SeanNetworkOptions no;
+  SeanLearnOptions lo;
+  for (uint64_t seed : {1, 2, 3}) {
+    const ToyResult r = RunToy(no, lo, 346, 260, 1000, 250, 300, seed);
+    std::printf("toy seed %d: greedy accuracy %.3f, Q_ON - Q_OFF high %.2f low %.2f\n", int(seed), r.greedy_accuracy,
+                r.q_gap_high, r.q_gap_low);
+    EXPECT_GE(r.greedy_accuracy, 0.95) << "seed " << seed;
+    EXPECT_GT(r.q_gap_high, 0.0);
+    EXPECT_LT(r.q_gap_low, 0.0);
+  }
+}
+
+TEST(SeanAgent, LearnsHarderRateToy) {
+  // 600 vs 400 events per tick (Poisson, 4 sigma apart): 600 steps. Measured greedy accuracy
+  // 0.807, 0.853, 0.890 for seeds 1, 2, 3 (the network separates the rates but places the threshold
+  // slowly); the bound says it learned, not that it is solved.
+  SeanNetworkOptions no;
+  SeanLearnOptions lo;
+  for (uint64_t seed : {1, 2, 3}) {
+    const ToyResult r = RunToy(no, lo, 346, 260, 600, 400, 600, seed);
+    std::printf("harder toy seed %d: greedy accuracy %.3f, Q_ON - Q_OFF high %.2f low %.2f\n", int(seed),
+                r.greedy_accuracy, r.q_gap_high, r.q_gap_low);
+    EXPECT_GE(r.greedy_accuracy, 0.7) << "seed " << seed;
+    EXPECT_GT(r.q_gap_high, r.q_gap_low);
+  }
+}
+
+TEST(SeanAgent, SameSeedSameDecisions) {
+  SeanNetworkOptions no;
+  no.cell_px = 4;
+  SeanLearnOptions lo;
+  lo.discount = 0.3;
+  auto run = [&](uint64_t seed) {
+    SeanAgent agent(no, lo, 64, 48, seed);
+    ToyRateStream stream(99, 64, 48, 150, 40);
+    EventArray ev;
+    int64_t t = 0;
+    std::vector<double> trace;
+    for (int k = 0; k < 60; ++k) {
+      const bool h = stream.Next(&ev, &t);
+      const auto d = agent.Decide(agent.MakeState(std::make_shared<SeanCounts>(agent.network().Count(ev, 0, ev.size(), t, 10))));
+      agent.Reward(d.on == h ? 1.0 : -1.0, d.on);
+      trace.push_back(d.on);
+      trace.push_back(d.q_on);
+      trace.push_back(d.q_off);
+      trace.push_back(d.explored);
+      trace.push_back(agent.last_loss());
+    }
+    return trace;
+  };
+  const auto a = run(5), b = run(5), c = run(6);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (std::isnan(a[i])) {
+      EXPECT_TRUE(std::isnan(b[i]));
+    } else {
+      EXPECT_EQ(a[i], b[i]) << i;  // bit-identical
+    }
+  }
+  EXPECT_NE(a, c);
+}
+
+}  // namespace
+}  // namespace the_sean
