@@ -22,6 +22,7 @@ void SgmOptions::Check(const std::string& path) const {
   TSB_CHECK_RANGE(path, uniqueness_ratio, 0, 100);
   TSB_CHECK_GE(path, min_points, 1);
   TSB_CHECK_GT(path, mask_window_ms, 0.0);
+  TSB_CHECK_GT(path, variance, 0.0);
 }
 
 void MappingOptions::Check(const std::string& path) const {
@@ -29,6 +30,8 @@ void MappingOptions::Check(const std::string& path) const {
   TSB_CHECK_OPTION(inv_depth_max > inv_depth_min, path, inv_depth_max, "> inv_depth_min");
   TSB_CHECK_GT(path, process_event_num, 0);
   TSB_CHECK_GT(path, event_window_ms, 0.0);
+  TSB_CHECK_GE(path, max_involved_events, 1);
+  TSB_CHECK_GT(path, virtual_view_step_ms, 0.0);
   TSB_CHECK_OPTION(patch_width >= 3 && patch_width % 2 == 1, path, patch_width, "odd and >= 3");
   TSB_CHECK_OPTION(patch_height >= 1 && patch_height % 2 == 1, path, patch_height, "odd and >= 1");
   TSB_CHECK_GE(path, bm_min_disparity, 0);
@@ -51,6 +54,14 @@ void MappingOptions::Check(const std::string& path) const {
   TSB_CHECK_GE(path, aa_cells_y, 1);
   TSB_CHECK_GT(path, eta_select_points, 0.0);
   TSB_CHECK_GT(path, temporal_min_distance_m, 0.0);
+  TSB_CHECK_GE(path, publish_min_points, 0);
+  TSB_CHECK_GE(path, aa_process_event_num, 1);
+  TSB_CHECK_GE(path, min_step_points, 0);
+  TSB_CHECK_OPTION(temporal_patch_rows >= 1 && temporal_patch_rows % 2 == 1, path, temporal_patch_rows, "odd and >= 1");
+  TSB_CHECK_OPTION(temporal_patch_cols >= 3 && temporal_patch_cols % 2 == 1, path, temporal_patch_cols, "odd and >= 3");
+  TSB_CHECK_GT(path, residual_vis_threshold_ln, 0.0);
+  TSB_CHECK_GT(path, stdvar_vis_threshold_ln, 0.0);
+  TSB_CHECK_GE(path, max_fusion_frames_ln, 1);
 }
 
 }  // namespace the_sean

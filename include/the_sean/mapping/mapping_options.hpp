@@ -3,6 +3,7 @@
 /// Options of ESVO / ESVO2 mapping (esvo.md 6.3 / 6.6). Defaults are ESVO's rpg values; the
 /// per-dataset presets live in configs/.
 
+#include <cstdint>
 #include <string>
 
 #include "the_sean/util/config.hpp"
@@ -22,7 +23,8 @@ struct SgmOptions {
   int p2 = 3872;                 ///< 32 * 1 * 11^2
   int uniqueness_ratio = 11;     ///< [%]
   int min_points = 500;          ///< success threshold (INIT_SGM_DP_NUM_THRESHOLD)
-  double mask_window_ms = 2.0;   ///< events of the last window form the edge mask [ms]
+  double mask_window_ms = 2.0;   ///< events of the last window form the edge mask [ms] (esvo)
+  double variance = 1e-6;        ///< inverse-depth variance given to SGM points [1/m^2] (0.001^2)
 
   template <class V>
   void Visit(V& v) {
@@ -33,6 +35,7 @@ struct SgmOptions {
     v("uniqueness_ratio", uniqueness_ratio);
     v("min_points", min_points);
     v("mask_window_ms", mask_window_ms);
+    v("variance", variance);
   }
   void Check(const std::string& path) const;
 };
@@ -43,11 +46,13 @@ struct MappingOptions {
   double inv_depth_min = 0.2;        ///< [1/m] (invDepth_min_range)
   double inv_depth_max = 2.0;        ///< [1/m] (invDepth_max_range)
   int process_event_num = 1000;      ///< events / points per mapping step (PROCESS_EVENT_NUM)
-  double event_window_ms = 10.0;     ///< events are taken from the last window [ms]
+  double event_window_ms = 10.0;     ///< esvo: events are taken from the last window [ms] (10 BM_half_slice)
+  int max_involved_events = 10000;   ///< esvo: cap of the window's event list (MAX_NUM_Event_INVOLVED)
+  double virtual_view_step_ms = 0.05;  ///< esvo: pose sampling of the per-event virtual views [ms]
   bool denoising = true;             ///< 3x3 median event denoising (ESVO rpg)
   int patch_width = 15;              ///< BM patch width [px] (patch_size_X)
   int patch_height = 7;              ///< BM patch height [px] (patch_size_Y)
-  int bm_min_disparity = 1;          ///< [px]
+  int bm_min_disparity = 1;          ///< [px] (esvo2 static BM starts at 1 regardless, as ESVO2)
   int bm_max_disparity = 40;         ///< [px]
   int bm_step = 1;                   ///< coarse search step [px]
   double bm_zncc_threshold = 0.1;    ///< accept if 0.5 (1 - ZNCC) <= this
@@ -60,19 +65,39 @@ struct MappingOptions {
   int max_fusion_points = 5000;      ///< window of points (const_points keeps <= 1.5x)
   double tdist_nu = 2.1897;          ///< Student-t degrees of freedom
   double tdist_scale = 16.6397;      ///< Student-t scale [TS units]
-  int refine_iterations = 10;        ///< inverse-depth LM iterations (ITERATION_OPTIMIZATION)
+  int refine_iterations = 10;        ///< esvo: inverse-depth LM iterations (ITERATION_OPTIMIZATION)
   bool smooth_time_surface = false;  ///< 5x5 Gaussian on the TS before BM
   bool regularization = true;        ///< ESVO depth regularisation
   int regularization_radius = 5;     ///< [px]
-  int regularization_min_neighbours = 8;
-  int regularization_min_close = 8;
+  int regularization_min_neighbours = 8;  ///< more valid neighbours than this are needed
+  int regularization_min_close = 8;  ///< more compatible neighbours than this are needed
+  /// Regularisation also moves the published points (p_cam from the regularised inverse depth)
+  /// and drops the points it invalidates. false = ESVO, where it only edits invDepth and the
+  /// published cloud (built from p_cam of every element) is unaffected.
+  bool regularization_updates_map = true;
+  /// Clean the depth frame once the initial SGM set has left the fusion window, in addition to
+  /// ESVO's condition (window holds >= max_fusion_frames sets), which const_points windows of a
+  /// few hundred points per set never meet. false = ESVO's condition only.
+  bool clean_after_sgm_leaves = true;
+  /// Also publish a step's map when ESVO's window condition (esvo.md 3.7) is not met -- while the
+  /// window fills up after initialisation -- if it holds at least this many points, so tracking
+  /// gets references at the current pose early. 0 = ESVO's publishing rule only.
+  int publish_min_points = 500;
   SgmOptions sgm;
   // ESVO2 only
+  int aa_process_event_num = 1000;   ///< contour points sampled per AA render (PROCESS_EVENT_NUM_AA)
   int aa_cells_x = 4;                ///< contour sampling cells (ESVO2 x_patches)
   int aa_cells_y = 3;                ///< (y_patches)
+  int min_step_points = 100;         ///< skip the step if fewer sampled points (ESVO2 dataTransferring)
+  int64_t sampling_seed = 1;         ///< seed of the per-cell shuffle (ESVO2 uses unseeded random_shuffle)
   double eta_select_points = 0.1;    ///< |du|/|dv| below this -> near-horizontal edge (temporal set)
   bool temporal_stereo = false;      ///< ESVO2 temporal stereo for near-horizontal edges
   double temporal_min_distance_m = 0.04;  ///< baseline to the past frame (distance_from_last_frame)
+  int temporal_patch_rows = 7;       ///< temporal BM patch rows (patch_size_X_2)
+  int temporal_patch_cols = 21;      ///< temporal BM patch cols (patch_size_Y_2)
+  double residual_vis_threshold_ln = 30;  ///< culling of temporal points (large_scale only, as ESVO2)
+  double stdvar_vis_threshold_ln = 0.1;   ///< [1/m]
+  int max_fusion_frames_ln = 40;     ///< window of temporal point sets
   bool large_scale = false;          ///< ESVO2 DSEC: fuse only every 4th static set
 
   template <class V>
@@ -82,6 +107,8 @@ struct MappingOptions {
     v("inv_depth_max", inv_depth_max);
     v("process_event_num", process_event_num);
     v("event_window_ms", event_window_ms);
+    v("max_involved_events", max_involved_events);
+    v("virtual_view_step_ms", virtual_view_step_ms);
     v("denoising", denoising);
     v("patch_width", patch_width);
     v("patch_height", patch_height);
@@ -104,12 +131,23 @@ struct MappingOptions {
     v("regularization_radius", regularization_radius);
     v("regularization_min_neighbours", regularization_min_neighbours);
     v("regularization_min_close", regularization_min_close);
+    v("regularization_updates_map", regularization_updates_map);
+    v("clean_after_sgm_leaves", clean_after_sgm_leaves);
+    v("publish_min_points", publish_min_points);
     v("sgm", sgm);
+    v("aa_process_event_num", aa_process_event_num);
     v("aa_cells_x", aa_cells_x);
     v("aa_cells_y", aa_cells_y);
+    v("min_step_points", min_step_points);
+    v("sampling_seed", sampling_seed);
     v("eta_select_points", eta_select_points);
     v("temporal_stereo", temporal_stereo);
     v("temporal_min_distance_m", temporal_min_distance_m);
+    v("temporal_patch_rows", temporal_patch_rows);
+    v("temporal_patch_cols", temporal_patch_cols);
+    v("residual_vis_threshold_ln", residual_vis_threshold_ln);
+    v("stdvar_vis_threshold_ln", stdvar_vis_threshold_ln);
+    v("max_fusion_frames_ln", max_fusion_frames_ln);
     v("large_scale", large_scale);
   }
   void Check(const std::string& path) const;

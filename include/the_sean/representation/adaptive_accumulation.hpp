@@ -46,14 +46,19 @@ struct AdaptiveAccumulationFrame {
 class AdaptiveAccumulator {
  public:
   AdaptiveAccumulator(const AdaptiveAccumulationOptions& options, const RectificationMaps& maps);
-  /// Renders from the events [begin, end) of `events` (the events since the previous render).
+  /// Renders from the events [begin, end) of `events` (the events since the previous render);
+  /// events with t > t_ns are ignored. Activities use dt in seconds (as ESVO2).
   void Render(const EventArray& events, std::size_t begin, std::size_t end, int64_t t_ns,
               AdaptiveAccumulationFrame* frame) const;
   const AdaptiveAccumulationOptions& options() const { return options_; }
+  /// Cell of a raw pixel: (x / ceil(W / cells_x), y / ceil(H / cells_y)), row-major index.
+  int CellOf(int x, int y) const { return (y / cell_h_) * options_.cells_x + x / cell_w_; }
 
  private:
   AdaptiveAccumulationOptions options_;
   const RectificationMaps& maps_;
+  int cell_w_ = 1, cell_h_ = 1;
+  cv::Mat remap1_, remap2_;  ///< fixed-point rect->raw maps
 };
 
 }  // namespace the_sean

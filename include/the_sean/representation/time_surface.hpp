@@ -77,6 +77,29 @@ struct TimeSurfaceFrame {
   TrackingMaps tracking;  ///< from the left TS
 };
 
+/// 8-bit time-surface value round(255 exp(-dt / tau)) for an integer age dt [ns], exact (as
+/// OpenCV's saturate_cast of the double product) and O(1): a table over dt in bins of <= 1 us holds
+/// the level at each bin start, and the one threshold crossing a bin may contain is checked
+/// against the exact crossing times thr_k = ceil(tau ln(255 / (k - 1/2))).
+class TimeSurfaceLut {
+ public:
+  TimeSurfaceLut() = default;
+  explicit TimeSurfaceLut(double decay_ms);
+  uint8_t operator()(int64_t dt_ns) const {
+    if (dt_ns < 0) return 0;
+    const uint64_t b = static_cast<uint64_t>(dt_ns) / static_cast<uint64_t>(bin_ns_);
+    if (b >= level_.size()) return 0;
+    int level = level_[b];
+    if (level > 0 && dt_ns >= thr_ns_[level]) --level;
+    return static_cast<uint8_t>(level);
+  }
+
+ private:
+  int64_t bin_ns_ = 1000;
+  std::vector<uint8_t> level_;   ///< level at the start of each bin
+  std::vector<int64_t> thr_ns_;  ///< thr_ns_[k]: smallest dt with level < k (k = 1..255)
+};
+
 class TimeSurfaceBuilder {
  public:
   TimeSurfaceBuilder(const TimeSurfaceOptions& options, const RectificationMaps& left,
@@ -91,12 +114,15 @@ class TimeSurfaceBuilder {
   const TimeSurfaceOptions& options() const { return options_; }
 
  private:
-  void RenderRect(const ActiveEventSurface& sae, const RectificationMaps& maps, int64_t t_ns, cv::Mat* out,
-                  cv::Mat* unfiltered) const;
+  /// Rectified TS of one camera; `unfiltered` (may be null) receives the rectified TS before the
+  /// median filter (ESVO2's OS-TS input; for ESVO the median precedes rectification).
+  void RenderRect(const ActiveEventSurface& sae, int camera, int64_t t_ns, cv::Mat* out, cv::Mat* unfiltered) const;
   void MakeTrackingMaps(const cv::Mat& ts_rect, const cv::Mat& ts_rect_unfiltered, TrackingMaps* out) const;
   TimeSurfaceOptions options_;
   const RectificationMaps& left_;
   const RectificationMaps& right_;
+  TimeSurfaceLut lut_;
+  cv::Mat remap1_[2], remap2_[2];  ///< fixed-point rect->raw maps (cv::convertMaps) per camera
 };
 
 }  // namespace the_sean

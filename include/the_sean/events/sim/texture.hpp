@@ -1,0 +1,234 @@
+#pragma once
+/// \file
+/// Procedural, anti-aliased, tileable textures for the simulator.
+///
+/// A texture is a periodic N x N table (N = 2^size_log2) of linear albedo painted with random
+/// rectangles ("Mondrian", sides log-uniform between a few edge widths and a quarter of the period,
+/// so edges exist at every scale), each rectangle's coverage a Gaussian-blurred box (erf profile,
+/// standard deviation sigma0 texels). A rectangle's log albedo is drawn around the mid grey with
+/// a standard deviation that falls with its size, sigma(s) = log_contrast * (s / s_max)^contrast_exponent,
+/// so that small features carry less contrast than large ones, as in natural images. It is stored as a mip pyramid of LOG intensity. Level k+1 is
+/// level k blurred with a Gaussian of sigma sqrt(3) sigma0 (level-k texels) and subsampled by 2, so
+/// every level has edges of sigma0 of its own texels (levels are stored as 16-bit log intensity over
+/// the texture's range, a quantum of ~5e-5); the renderer picks the level from the pixel
+/// footprint so that texels stay <= texel_px pixels and edges >= texel_px * sigma0 = edge_blur_px
+/// pixels at every distance (not only at the nearest), and blends two levels (trilinear), so the
+/// rendered log intensity is continuous in time.
+///
+/// Metric size: each textured plane maps metres to texels with its own texel size, chosen from the
+/// plane's nearest viewing distance d_near and the finest pixel angle alpha_min of the cameras:
+/// texel_m = texel_px * d_near * alpha_min (see scene.hpp, AssignTextureScales).
+
+#include <cstdint>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "the_sean/events/sim/huge_page_allocator.hpp"
+#include "the_sean/util/config.hpp"
+
+namespace the_sean {
+
+class ThreadPool;
+
+/// Four-lane vectors (GCC/Clang vector extensions; SSE2 on x86-64, element-wise IEEE operations, so
+/// a lane computes exactly what the scalar code computes).
+using v4f = float __attribute__((vector_size(16)));
+using v4i = int32_t __attribute__((vector_size(16)));
+
+struct TextureOptions {
+  static constexpr bool kIsOptions = true;
+  int size_log2 = 11;              ///< period N = 2^size_log2 texels
+  double texel_px = 0.35;          ///< texel footprint at the nearest viewing distance [px] (anti-aliasing: <= 0.5)
+  double edge_blur_px = 1.0;       ///< Gaussian sigma of every edge at the nearest distance [px] (>= 1)
+  double min_feature_px = 10.0;    ///< smallest rectangle side at the nearest distance [px]
+  double max_feature_frac = 0.25;  ///< largest rectangle side as a fraction of the period
+  double coverage = 1.5;           ///< mean number of painted rectangles over a texel
+  double min_albedo = 0.05;        ///< darkest rectangle (linear albedo, clamp)
+  double max_albedo = 0.9;         ///< brightest rectangle (linear albedo, clamp)
+  double log_contrast = 0.8;       ///< log-albedo standard deviation of the largest rectangles
+  double contrast_exponent = 0.5;  ///< sigma(s) = log_contrast * (s / s_max)^contrast_exponent
+  int count = 4;                   ///< textures in a scene's bank (planes pick one each)
+
+  /// Texels per edge sigma at level 0.
+  double SigmaTexels() const { return edge_blur_px / texel_px; }
+
+  template <class V>
+  void Visit(V& v) {
+    v("size_log2", size_log2);
+    v("texel_px", texel_px);
+    v("edge_blur_px", edge_blur_px);
+    v("min_feature_px", min_feature_px);
+    v("max_feature_frac", max_feature_frac);
+    v("coverage", coverage);
+    v("min_albedo", min_albedo);
+    v("max_albedo", max_albedo);
+    v("log_contrast", log_contrast);
+    v("contrast_exponent", contrast_exponent);
+    v("count", count);
+  }
+  /// Rejects aliasing textures (texel_px > 0.5 or edge_blur_px < 1) and inconsistent sizes.
+  void Check(const std::string& path) const;
+};
+
+/// Mip pyramid of log intensity over a periodic square domain.
+class Texture {
+ public:
+  Texture() = default;
+
+  /// Random-rectangle texture (deterministic in `seed`, independent of the thread count).
+  static Texture Generate(const TextureOptions& options, uint64_t seed, ThreadPool* pool = nullptr);
+  /// From a level-0 table of LINEAR intensity (size N*N, row-major, N = 2^size_log2, periodic) whose
+  /// edges already have Gaussian blur `sigma_texels`; builds the pyramid as Generate does.
+  static Texture FromLinear(std::vector<float> linear, int size_log2, double sigma_texels, ThreadPool* pool = nullptr);
+
+  int size() const { return n_; }
+  int size_log2() const { return log2n_; }
+  int levels() const { return static_cast<int>(levels_.size()); }
+  double sigma_texels() const { return sigma_; }
+  /// Level-k table, (N >> k)^2 log intensities (as stored: 16-bit over the texture's range).
+  std::vector<float> level(int k) const;
+  /// Mean log intensity (the 1x1 top level).
+  float mean_log() const { return mean_; }
+  /// Log-intensity quantum of the 16-bit storage.
+  float quantum() const { return step_; }
+
+  /// Bilinear sample of level k at (u, v) in LEVEL-0 texel units (texel i covers [i, i+1)),
+  /// periodic. Requires u, v >= 0.
+  float SampleLevel(float u, float v, int k) const {
+    const Level& l = lv_[static_cast<std::size_t>(k)];
+    return Bilinear(l, u * l.scale, v * l.scale);
+  }
+  /// Sample at continuous level `lod` (clamped to [0, levels-1]): level k = floor(lod) alone for
+  /// frac(lod) <= 1/4, level k+1 alone from 3/4, linearly blended in between. Continuous in lod (no
+  /// popping as a surface recedes), one bilinear lookup for half of the lods; the texels of a
+  /// level with weight > 1/5 stay below 0.55 texel_px-scaled pixels.
+  float Sample(float u, float v, float lod) const {
+    if (!(lod > 0.0f)) return Bilinear(lv_[0], u, v);
+    if (lod >= top_) return mean_;
+    int k = static_cast<int>(lod);
+    const float f = lod - static_cast<float>(k);
+    if (f >= 0.75f) ++k;
+    const Level& a = lv_[static_cast<std::size_t>(k)];
+    const float s0 = Bilinear(a, u * a.scale, v * a.scale);
+    if (f <= 0.25f || f >= 0.75f) return s0;
+    const Level& b = lv_[static_cast<std::size_t>(k) + 1];
+    const float s1 = Bilinear(b, u * b.scale, v * b.scale);
+    return s0 + 2.0f * (f - 0.25f) * (s1 - s0);
+  }
+
+  /// Sample() of four points at once (bit-identical to four scalar calls).
+  v4f Sample4(v4f u, v4f v, v4f lod) const {
+    const v4f zero = {0, 0, 0, 0};
+    const v4f lc = lod > zero ? lod : zero;
+    const v4i above = lc >= top_;  // -1 where the top level (mean) applies
+    const v4f lcc = above ? zero : lc;
+    const v4i k = __builtin_convertvector(lcc, v4i);
+    const v4f f = lcc - __builtin_convertvector(k, v4f);
+    const v4i hi = f >= 0.75f;                    // level k+1 alone
+    const v4i mid = (f > 0.25f) & (f < 0.75f);    // blend of k and k+1
+    const v4f s0 = Bilinear4(k, u, v);
+    v4f out = s0;
+    const v4i need = hi | mid;
+    if (need[0] | need[1] | need[2] | need[3]) {
+      const v4i top = {static_cast<int32_t>(lv_.size()) - 1, static_cast<int32_t>(lv_.size()) - 1,
+                       static_cast<int32_t>(lv_.size()) - 1, static_cast<int32_t>(lv_.size()) - 1};
+      const v4i k1 = k + 1 < top ? k + 1 : top;
+      const v4f s1 = Bilinear4(k1, u, v);
+      const v4f w = 2.0f * (f - 0.25f);
+      out = hi ? s1 : (mid ? s0 + w * (s1 - s0) : s0);
+    }
+    const v4f mean = {mean_, mean_, mean_, mean_};
+    return above ? mean : out;
+  }
+
+  /// Mean |dL/du| per level-k texel along the u axis (a texture statistic for event-rate estimates).
+  double MeanGradient(int k) const;
+
+ private:
+  struct Level {
+    const uint16_t* data;
+    int n;        // texels per side
+    int mask;     // n - 1
+    float scale;  // level-0 texel units -> level texels
+    int log2n;
+  };
+  /// (uu, vv) in level texels, >= 0; texel centres at i + 0.5.
+  float Bilinear(const Level& l, float uu, float vv) const {
+    uu += 0.5f;  // = uu - 0.5 + 1: positive, so truncation is floor
+    vv += 0.5f;
+    const int xi = static_cast<int>(uu), yi = static_cast<int>(vv);
+    const float fx = uu - static_cast<float>(xi), fy = vv - static_cast<float>(yi);
+    const int x0 = (xi - 1) & l.mask, x1 = xi & l.mask;
+    const int r0 = ((yi - 1) & l.mask) * l.n, r1 = (yi & l.mask) * l.n;
+    const uint16_t* t = l.data;
+    const float a = t[r0 + x0], b = t[r0 + x1], c = t[r1 + x0], d = t[r1 + x1];
+    const float top = a + fx * (b - a), bot = c + fx * (d - c);
+    return lo_ + step_ * (top + fy * (bot - top));
+  }
+  __attribute__((always_inline)) v4f Bilinear4(v4i k, v4f u, v4f v) const {
+    if (k[0] != k[1] || k[0] != k[2] || k[0] != k[3]) {  // lanes on different levels: one by one
+      v4f out;
+      for (int j = 0; j < 4; ++j) {
+        const Level& l = lv_[static_cast<std::size_t>(k[j])];
+        out[j] = Bilinear(l, u[j] * l.scale, v[j] * l.scale);
+      }
+      return out;
+    }
+    const Level& l = lv_[static_cast<std::size_t>(k[0])];
+    v4f uu = u * l.scale, vv = v * l.scale;
+    uu += 0.5f;
+    vv += 0.5f;
+    const v4i xi = __builtin_convertvector(uu, v4i), yi = __builtin_convertvector(vv, v4i);
+    const v4f fx = uu - __builtin_convertvector(xi, v4f), fy = vv - __builtin_convertvector(yi, v4f);
+    const v4i x0 = (xi - 1) & l.mask, x1 = xi & l.mask;
+    const v4i r0 = ((yi - 1) & l.mask) << l.log2n, r1 = (yi & l.mask) << l.log2n;
+    alignas(16) int32_t idx[16];
+    const v4i i00 = r0 + x0, i01 = r0 + x1, i10 = r1 + x0, i11 = r1 + x1;
+    std::memcpy(idx, &i00, 16);
+    std::memcpy(idx + 4, &i01, 16);
+    std::memcpy(idx + 8, &i10, 16);
+    std::memcpy(idx + 12, &i11, 16);
+    alignas(16) float val[16];
+    const uint16_t* t = l.data;
+    for (int j = 0; j < 16; ++j) val[j] = t[idx[j]];
+    v4f a, b, c, d;
+    std::memcpy(&a, val, 16);
+    std::memcpy(&b, val + 4, 16);
+    std::memcpy(&c, val + 8, 16);
+    std::memcpy(&d, val + 12, 16);
+    const v4f top = a + fx * (b - a), bot = c + fx * (d - c);
+    return lo_ + step_ * (top + fy * (bot - top));
+  }
+  void BuildPyramid(std::vector<float> linear, ThreadPool* pool);
+  void Index();
+
+  int n_ = 0, log2n_ = 0;
+  double sigma_ = 0.0;
+  std::vector<std::vector<uint16_t, HugePageAllocator<uint16_t>>> levels_;  // log intensity = lo_ + step_ * q
+  float lo_ = 0.0f, step_ = 1.0f;
+  std::vector<Level> lv_;
+  float top_ = 0.0f, mean_ = 0.0f;
+
+ public:
+  Texture(const Texture& o)
+      : n_(o.n_), log2n_(o.log2n_), sigma_(o.sigma_), levels_(o.levels_), lo_(o.lo_), step_(o.step_) {
+    Index();
+  }
+  Texture(Texture&& o) noexcept
+      : n_(o.n_), log2n_(o.log2n_), sigma_(o.sigma_), levels_(std::move(o.levels_)), lo_(o.lo_), step_(o.step_) {
+    Index();
+  }
+  Texture& operator=(Texture o) {
+    n_ = o.n_;
+    log2n_ = o.log2n_;
+    sigma_ = o.sigma_;
+    levels_ = std::move(o.levels_);
+    lo_ = o.lo_;
+    step_ = o.step_;
+    Index();
+    return *this;
+  }
+};
+
+}  // namespace the_sean

@@ -1,0 +1,851 @@
+#include "the_sean/events/sim/event_simulator.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include "the_sean/events/sim/huge_page_allocator.hpp"
+#include "the_sean/util/error.hpp"
+#include "the_sean/util/rng.hpp"
+#include "the_sean/util/thread_pool.hpp"
+#include "the_sean/util/time.hpp"
+#include "the_sean/util/timer.hpp"
+
+namespace the_sean {
+
+SensorOptions SensorOptions::Effective() const {
+  if (!clean) return *this;
+  SensorOptions o = *this;
+  o.contrast_sigma = 0.0;
+  o.refractory_us = 0.0;
+  o.leak_hz = 0.0;
+  o.leak_jitter = 0.0;
+  o.shot_noise_hz = 0.0;
+  o.hot_pixels = 0;
+  o.random_initial_reference = false;
+  return o;
+}
+
+void SensorOptions::Check(const std::string& path) const {
+  TSB_CHECK_GT(path, contrast_pos, 0.0);
+  TSB_CHECK_GT(path, contrast_neg, 0.0);
+  TSB_CHECK_GE(path, contrast_sigma, 0.0);
+  TSB_CHECK_GT(path, contrast_min, 0.0);
+  TSB_CHECK_OPTION(contrast_min <= std::min(contrast_pos, contrast_neg), path, contrast_min, "<= contrast_pos and contrast_neg");
+  TSB_CHECK_RANGE(path, refractory_us, 0.0, 1e5);
+  TSB_CHECK_RANGE(path, leak_hz, 0.0, 1e3);
+  TSB_CHECK_RANGE(path, leak_jitter, 0.0, 1.0);
+  TSB_CHECK_RANGE(path, shot_noise_hz, 0.0, 1e4);
+  TSB_CHECK_RANGE(path, hot_pixels, 0, 100000);
+  TSB_CHECK_GE(path, hot_pixel_hz_min, 0.0);
+  TSB_CHECK_OPTION(hot_pixel_hz_max >= hot_pixel_hz_min, path, hot_pixel_hz_max, ">= hot_pixel_hz_min");
+  TSB_CHECK_LE(path, hot_pixel_hz_max, 1e5);
+}
+
+void RenderOptions::Check(const std::string& path) const {
+  TSB_CHECK_GT(path, max_motion_px, 0.0);
+  TSB_CHECK_LE(path, max_motion_px, 0.5);
+  TSB_CHECK_GT(path, min_interval_us, 0.0);
+  TSB_CHECK_GT(path, max_interval_ms, 0.0);
+  TSB_CHECK_OPTION(max_interval_ms * 1000.0 >= min_interval_us, path, max_interval_ms, ">= min_interval_us");
+  TSB_CHECK_RANGE(path, tile_px, 4, 256);
+  TSB_CHECK_RANGE(path, schedule_margin, 0.1, 1.0);
+  TSB_CHECK_RANGE(path, step_fraction, 0.1, 1.0);
+}
+
+namespace {
+
+constexpr float kZClip = 1e-3f;
+constexpr int kPixBits = 20;  // key = (t - base) << 20 | pixel << 1 | polarity
+constexpr int64_t kEpochNs = kNsPerMs;  // noise is generated per absolute millisecond
+constexpr int64_t kBinNs = 10 * kNsPerMs;
+
+// Continuous, monotone approximation of log2 (max error ~0.008): exponent + quadratic in the
+// mantissa, exact at powers of two.
+inline float FastLog2(float x) {
+  uint32_t b;
+  std::memcpy(&b, &x, 4);
+  const float e = static_cast<float>(static_cast<int>(b >> 23) - 127);
+  const uint32_t mb = (b & 0x7fffffu) | 0x3f800000u;
+  float m;
+  std::memcpy(&m, &mb, 4);
+  const float f = m - 1.0f;
+  return e + f * (1.3465552f - 0.3465552f * f);
+}
+
+// FastLog2 of four values (same operations per lane).
+inline v4f FastLog2v(v4f x) {
+  v4i b;
+  std::memcpy(&b, &x, sizeof(b));
+  const v4f e = __builtin_convertvector((b >> 23) - 127, v4f);
+  v4i mb = (b & 0x7fffff) | 0x3f800000;
+  v4f m;
+  std::memcpy(&m, &mb, sizeof(m));
+  const v4f f = m - 1.0f;
+  return e + f * (1.3465552f - 0.3465552f * f);
+}
+
+inline double Normal01(uint64_t h) {
+  const double u1 = std::max(ToUnit(h), 1e-300);
+  const double u2 = ToUnit(Mix64(h));
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586 * u2);
+}
+
+// Poisson count of mean lambda from a uniform hash (inversion; normal approximation for large means).
+int64_t PoissonFromHash(double lambda, uint64_t h) {
+  if (lambda <= 0.0) return 0;
+  if (lambda > 200.0) {
+    return std::max<int64_t>(0, std::llround(lambda + std::sqrt(lambda) * Normal01(h)));
+  }
+  const double u = ToUnit(h);
+  double p = std::exp(-lambda), f = p;
+  int64_t k = 0;
+  while (u > f && k < 10000) {
+    ++k;
+    p *= lambda / static_cast<double>(k);
+    f += p;
+  }
+  return k;
+}
+
+// Key streams of the noise hash (second key).
+enum : uint64_t { kKeyCp = 1, kKeyCm, kKeyLeak, kKeyRef, kKeyHot, kKeyShot, kKeyHotEv };
+
+struct PlaneLook {
+  const Texture* tex = nullptr;  // null: uniform
+  float a = 1.0f, b = 0.0f;      // L = b + a * sample
+  float inv_texel = 1.0f, u0 = 0.0f, v0 = 0.0f;
+  float lfp = 0.0f;              // log2 of the footprint at which level 0 is used [log2 m]
+};
+
+// A visible plane of the current frame in one camera, in texel units (texture coordinates
+// u = z (eu' . r) - ou' directly, bounds [ulo, uhi]), with its shading.
+struct RenderPlane {
+  float nx, ny, nz, d;
+  float ux, uy, uz, ou;
+  float vx, vy, vz, ov;
+  float ulo, uhi, vlo, vhi;
+  float zmin;
+  float kfp;  // |d| / (footprint at which level 0 is used): lod = log2(kfp * fp / (n . r)^2)
+  float a, b;
+  const Texture* tex;
+};
+
+struct TileState {
+  int64_t tau = 0;       // last render
+  float fcache = 0.0f;   // flow bound at the last render
+  float fnow = 0.0f, fnext = 0.0f;
+  float invz = 0.0f;     // max inverse depth at the last render
+  float cx[4], cy[4];    // corner rays
+  float mx = 0, my = 0;  // centre ray
+  float fcx = 0, fcy = 0;  // image flow at the centre with the tile's own inverse depth (scratch)
+  float mag = 1.0f;      // max magnification in the tile
+  bool border = false;
+  bool render = false;
+  // Per-tile statistics (summed in tile order).
+  int64_t signal = 0, dropped = 0, pixels = 0, aliased = 0, candidates = 0;
+  float min_lod = 1e30f;
+};
+
+struct Cam {
+  SimCamera cam;
+  TileGrid grid;
+  int width = 0, height = 0;
+  template <typename T>
+  using Table = std::vector<T, HugePageAllocator<T>>;
+  Table<float> lprev, ref, cp, cm, leak, xf, yf, fp;  // per pixel (rays copied for huge pages)
+  Table<int64_t> tlast;
+  std::vector<TileState> tiles;
+  std::vector<CameraPlane<float>> planes;
+  std::vector<RenderPlane> rplanes;  // parallel to planes
+  std::vector<int> hot_pix;
+  std::vector<double> hot_rate;
+  Vec3 v = Vec3::Zero(), w = Vec3::Zero();  // twist at the step's target time
+  // Output buffering: kept (sorted, t > released) and fresh (unsorted).
+  std::vector<uint64_t> kept, fresh, merged;
+  int64_t next_epoch = 0;
+};
+
+}  // namespace
+
+struct EventSimulator::Impl {
+  Scene scene;
+  const std::vector<Texture>* textures;
+  Se3Spline spline;
+  SensorOptions sensor;  // effective
+  RenderOptions render;
+  double texel_px;
+  double z_near;
+  uint64_t seed;
+  ThreadPool pool;
+  std::vector<Cam> cams;
+  std::vector<PlaneLook> looks;
+  SimStats stats;
+  int64_t t0 = 0, t1 = 0, base = 0;
+  std::vector<std::vector<uint64_t>> tile_out;  // per global tile
+  std::vector<std::pair<int, int>> work;        // (camera, tile) to render this step
+  std::vector<int> tile_offset;                 // first global tile of each camera
+
+  Impl(int threads) : pool(threads) {}
+
+  void MakeRenderPlanes(Cam* c) const;
+  /// Flow bounds of every tile of camera c for its current twist (into fnext or fnow); returns the max.
+  float Flows(Cam& c, bool next_slot) const;
+  void RenderTile(int ci, int t, int64_t t_new, bool emit);
+  void Noise(int ci, int64_t epoch, std::vector<uint64_t>* out) const;
+  void Emit(int64_t release, const Sink& sink, bool final);
+};
+
+EventSimulator::EventSimulator(Scene scene, const std::vector<Texture>* textures, Se3Spline spline,
+                               std::vector<SimCamera> cameras, const SensorOptions& sensor, const RenderOptions& render,
+                               double texel_px, double z_near_m, uint64_t noise_seed, int threads)
+    : impl_(std::make_unique<Impl>(std::max(1, threads))) {
+  CheckOptions(sensor, "events");
+  CheckOptions(render, "render");
+  TSB_ENSURE(!cameras.empty(), ConfigError, "event simulator needs at least one camera");
+  TSB_ENSURE(textures != nullptr, ConfigError, "event simulator needs a texture bank");
+  TSB_ENSURE(z_near_m > 0.0, ConfigError, "z_near_m must be > 0, got {}", z_near_m);
+  Impl& m = *impl_;
+  m.scene = std::move(scene);
+  m.textures = textures;
+  m.spline = std::move(spline);
+  m.sensor = sensor.Effective();
+  m.render = render;
+  m.texel_px = texel_px;
+  m.z_near = z_near_m;
+  m.seed = noise_seed;
+  // Per-plane appearance.
+  for (const auto& p : m.scene.planes) {
+    PlaneLook l;
+    if (p.texture >= 0) {
+      TSB_ENSURE(p.texture < static_cast<int>(textures->size()), ConfigError, "plane {} uses texture {} of {}", p.name,
+                 p.texture, textures->size());
+      TSB_ENSURE(p.texel_m > 0.0, ConfigError, "plane {} has no texel size (AssignTextureScales)", p.name);
+      l.tex = &(*textures)[static_cast<std::size_t>(p.texture)];
+      l.a = static_cast<float>(p.contrast);
+      l.b = static_cast<float>(p.log_gain + (1.0 - p.contrast) * l.tex->mean_log());
+      l.inv_texel = static_cast<float>(1.0 / p.texel_m);
+      l.u0 = static_cast<float>(p.tex_u0);
+      l.v0 = static_cast<float>(p.tex_v0);
+      l.lfp = static_cast<float>(std::log2(p.texel_m / texel_px));
+    } else {
+      l.b = static_cast<float>(p.log_gain);
+    }
+    m.looks.push_back(l);
+  }
+  const SensorOptions& s = m.sensor;
+  int offset = 0;
+  for (std::size_t ci = 0; ci < cameras.size(); ++ci) {
+    Cam c;
+    c.cam = std::move(cameras[ci]);
+    c.width = c.cam.rays.width;
+    c.height = c.cam.rays.height;
+    const std::size_t np = static_cast<std::size_t>(c.width) * c.height;
+    TSB_ENSURE(np < (1u << (kPixBits - 1)), ConfigError, "sensor of {} pixels exceeds the simulator's limit of {}", np,
+               1u << (kPixBits - 1));
+    c.grid = TileGrid::Build(c.cam.rays, render.tile_px);
+    c.lprev.assign(np, 0.0f);
+    c.ref.assign(np, 0.0f);
+    c.cp.resize(np);
+    c.cm.resize(np);
+    c.leak.resize(np);
+    c.tlast.assign(np, std::numeric_limits<int64_t>::min() / 2);
+    c.xf.assign(c.cam.rays.xf.begin(), c.cam.rays.xf.end());
+    c.yf.assign(c.cam.rays.yf.begin(), c.cam.rays.yf.end());
+    c.fp.assign(c.cam.rays.fp.begin(), c.cam.rays.fp.end());
+    for (std::size_t i = 0; i < np; ++i) {
+      const uint64_t cam_key = ci;
+      const double cp = s.contrast_pos + s.contrast_sigma * Normal01(HashKeys(noise_seed, i, kKeyCp, cam_key));
+      const double cm = s.contrast_neg + s.contrast_sigma * Normal01(HashKeys(noise_seed, i, kKeyCm, cam_key));
+      c.cp[i] = static_cast<float>(std::max(s.contrast_min, cp));
+      c.cm[i] = static_cast<float>(std::max(s.contrast_min, cm));
+      const double jitter = std::max(0.0, 1.0 + s.leak_jitter * Normal01(HashKeys(noise_seed, i, kKeyLeak, cam_key)));
+      c.leak[i] = static_cast<float>(s.leak_hz * jitter * c.cp[i]);
+    }
+    // Hot pixels: distinct pixels chosen by hash.
+    for (int k = 0, tries = 0; k < s.hot_pixels && tries < 100 * (s.hot_pixels + 1); ++tries) {
+      const uint64_t h = HashKeys(noise_seed, static_cast<uint64_t>(tries), kKeyHot, ci);
+      const int pix = static_cast<int>((h >> 11) % np);
+      if (std::find(c.hot_pix.begin(), c.hot_pix.end(), pix) != c.hot_pix.end()) continue;
+      c.hot_pix.push_back(pix);
+      c.hot_rate.push_back(s.hot_pixel_hz_min + (s.hot_pixel_hz_max - s.hot_pixel_hz_min) * ToUnit(Mix64(h)));
+      ++k;
+    }
+    // Tiles: corner rays, magnification, border flag.
+    const RayTable& r = c.cam.rays;
+    c.tiles.resize(c.grid.size());
+    for (int t = 0; t < static_cast<int>(c.grid.size()); ++t) {
+      TileState& ts = c.tiles[static_cast<std::size_t>(t)];
+      const int x0 = c.grid.x_begin(t), x1 = c.grid.x_end(t) - 1, y0 = c.grid.y_begin(t), y1 = c.grid.y_end(t) - 1;
+      const int xs[4] = {x0, x1, x0, x1}, ys[4] = {y0, y0, y1, y1};
+      for (int k = 0; k < 4; ++k) {
+        const std::size_t i = static_cast<std::size_t>(ys[k]) * c.width + xs[k];
+        ts.cx[k] = r.xf[i];
+        ts.cy[k] = r.yf[i];
+      }
+      float mg = 0.0f;
+      for (int y = y0; y <= y1; ++y) {
+        for (int x = x0; x <= x1; ++x) mg = std::max(mg, r.mag[static_cast<std::size_t>(y) * c.width + x]);
+      }
+      ts.mag = mg;
+      {
+        const std::size_t i = static_cast<std::size_t>((y0 + y1) / 2) * c.width + (x0 + x1) / 2;
+        ts.mx = r.xf[i];
+        ts.my = r.yf[i];
+      }
+      const int tx = t % c.grid.nx, ty = t / c.grid.nx;
+      ts.border = tx == 0 || ty == 0 || tx == c.grid.nx - 1 || ty == c.grid.ny - 1;
+    }
+    m.tile_offset.push_back(offset);
+    offset += static_cast<int>(c.grid.size());
+    m.cams.push_back(std::move(c));
+  }
+  m.tile_out.resize(static_cast<std::size_t>(offset));
+  m.stats.cameras.resize(m.cams.size());
+}
+
+EventSimulator::~EventSimulator() = default;
+
+const SimStats& EventSimulator::stats() const { return impl_->stats; }
+
+// Flow bounds [px/s] of static points in each tile for the camera twist (c.v, c.w): the image
+// Jacobian of a point (x, y, 1/Z) (Chaumette & Hutchinson 2006), evaluated at the tile corners with
+// the tile's largest inverse depth, times the largest pixel magnification. Nearer content can
+// enter a tile from a neighbour before the tile is rendered again: the neighbour's inverse depth
+// counts when its flow points into the tile; beyond the image border, unseen geometry at the
+// scene's nearest depth counts when the flow there points inwards.
+float EventSimulator::Impl::Flows(Cam& c, bool next_slot) const {
+  const float vx = static_cast<float>(c.v.x()), vy = static_cast<float>(c.v.y()), vz = static_cast<float>(c.v.z());
+  const float wx = static_cast<float>(c.w.x()), wy = static_cast<float>(c.w.y()), wz = static_cast<float>(c.w.z());
+  auto flow = [&](float x, float y, float iz, float* fx, float* fy) {
+    *fx = (-vx + x * vz) * iz + x * y * wx - (1.0f + x * x) * wy + y * wz;
+    *fy = (-vy + y * vz) * iz + (1.0f + y * y) * wx - x * y * wy - x * wz;
+  };
+  const int nx = c.grid.nx, ny = c.grid.ny;
+  for (auto& ts : c.tiles) flow(ts.mx, ts.my, ts.invz, &ts.fcx, &ts.fcy);
+  const float iz_near = static_cast<float>(1.0 / z_near);
+  float fmax = 0.0f;
+  for (int ty = 0; ty < ny; ++ty) {
+    for (int tx = 0; tx < nx; ++tx) {
+      TileState& ts = c.tiles[static_cast<std::size_t>(ty * nx + tx)];
+      float iz = ts.invz;
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          if (dx == 0 && dy == 0) continue;
+          const int x = tx + dx, y = ty + dy;
+          float fx, fy, niz;
+          if (x < 0 || y < 0 || x >= nx || y >= ny) {
+            niz = iz_near;
+            flow(ts.mx, ts.my, niz, &fx, &fy);
+          } else {
+            const TileState& nb = c.tiles[static_cast<std::size_t>(y * nx + x)];
+            niz = nb.invz;
+            fx = nb.fcx;
+            fy = nb.fcy;
+          }
+          // Moves towards this tile (direction -dx, -dy), within a 5 degree tolerance.
+          const float dot = -(fx * dx + fy * dy);
+          if (niz > iz && dot > -0.09f * std::sqrt((fx * fx + fy * fy) * (dx * dx + dy * dy))) iz = niz;
+        }
+      }
+      float best = 0.0f;
+      for (int k = 0; k < 4; ++k) {
+        const float x = ts.cx[k], y = ts.cy[k];
+        float fx, fy, rx, ry;
+        flow(x, y, iz, &fx, &fy);
+        flow(x, y, 0.0f, &rx, &ry);
+        best = std::max(best, std::max(fx * fx + fy * fy, rx * rx + ry * ry));
+      }
+      const float f = 1.05f * ts.mag * std::sqrt(best);
+      (next_slot ? ts.fnext : ts.fnow) = f;
+      fmax = std::max(fmax, f);
+    }
+  }
+  return fmax;
+}
+
+void EventSimulator::Impl::MakeRenderPlanes(Cam* c) const {
+  c->rplanes.resize(c->planes.size());
+  for (std::size_t k = 0; k < c->planes.size(); ++k) {
+    const CameraPlane<float>& p = c->planes[k];
+    const PlaneLook& l = looks[static_cast<std::size_t>(p.plane)];
+    RenderPlane& q = c->rplanes[k];
+    const float s = l.tex != nullptr ? l.inv_texel : 1.0f;  // texels per metre
+    q.nx = p.nx;
+    q.ny = p.ny;
+    q.nz = p.nz;
+    q.d = p.d;
+    q.ux = p.ux * s;
+    q.uy = p.uy * s;
+    q.uz = p.uz * s;
+    q.vx = p.vx * s;
+    q.vy = p.vy * s;
+    q.vz = p.vz * s;
+    const float u0 = l.tex != nullptr ? l.u0 : 0.0f, v0 = l.tex != nullptr ? l.v0 : 0.0f;
+    q.ou = p.ou * s - u0;
+    q.ov = p.ov * s - v0;
+    q.ulo = u0;
+    q.uhi = u0 + p.su * s;
+    q.vlo = v0;
+    q.vhi = v0 + p.sv * s;
+    q.zmin = p.zmin;
+    q.kfp = std::abs(p.d) * std::exp2(-l.lfp);
+    q.a = l.a;
+    q.b = l.b;
+    q.tex = l.tex;
+  }
+}
+
+void EventSimulator::Impl::RenderTile(int ci, int t, int64_t t_new, bool emit) {
+  Cam& c = cams[static_cast<std::size_t>(ci)];
+  TileState& ts = c.tiles[static_cast<std::size_t>(t)];
+  std::vector<uint64_t>& out = tile_out[static_cast<std::size_t>(tile_offset[static_cast<std::size_t>(ci)] + t)];
+  out.clear();
+  thread_local std::vector<int32_t> cand;
+  TileCandidates(c.planes, c.grid, t, &cand);
+  const int64_t tau = ts.tau;
+  const int64_t span = t_new - tau;
+  const double span_d = static_cast<double>(span);
+  const float leak_t = static_cast<float>(static_cast<double>(t_new - t0) * 1e-9);
+  const int64_t refr = static_cast<int64_t>(std::llround(sensor.refractory_us * 1e3));
+  const float sky = static_cast<float>(scene.sky_log);
+  const float alias_lod = static_cast<float>(std::log2(texel_px / 0.5));
+  const bool random_ref = sensor.random_initial_reference;
+  float min_lod = ts.min_lod;
+  int64_t signal = 0, dropped = 0, aliased = 0;
+  ts.candidates += static_cast<int64_t>(cand.size()) * (c.grid.x_end(t) - c.grid.x_begin(t)) * (c.grid.y_end(t) - c.grid.y_begin(t));
+  const RenderPlane* rp = c.rplanes.data();
+  const int ncand = static_cast<int>(cand.size());
+  const int32_t* cd = cand.data();
+  const float* rxs = c.xf.data();
+  const float* rys = c.yf.data();
+  const float* fps = c.fp.data();
+  const float* leak = c.leak.data();
+  const float* cps = c.cp.data();
+  const float* cms = c.cm.data();
+  float* lprev = c.lprev.data();
+  float* refs = c.ref.data();
+  int64_t* tlast = c.tlast.data();
+  const int xb = c.grid.x_begin(t), xe = c.grid.x_end(t), yb = c.grid.y_begin(t), ye = c.grid.y_end(t);
+  const int tw = xe - xb;
+  thread_local std::vector<float> lbuf;
+  lbuf.resize(static_cast<std::size_t>(tw) * (ye - yb));
+  // Pass 1: log intensity of every pixel (nearest hit, texture), four pixels of a row at a time.
+  // Every lane computes exactly what the scalar ray cast and Texture::Sample compute.
+  const v4f zclip = {kZClip, kZClip, kZClip, kZClip};
+  const v4f big = {1e30f, 1e30f, 1e30f, 1e30f};
+  v4f zmin4 = big, lod_min4 = {min_lod, min_lod, min_lod, min_lod};
+  v4i alias4 = {0, 0, 0, 0};
+  for (int y = yb; y < ye; ++y) {
+    float* lrow = lbuf.data() + static_cast<std::size_t>(y - yb) * tw - xb;
+    const std::size_t row = static_cast<std::size_t>(y) * c.width;
+    for (int x = xb; x < xe; x += 4) {
+      const int nl = std::min(4, xe - x);
+      v4f rx, ry, fp4, lk;
+      if (nl == 4) {
+        std::memcpy(&rx, rxs + row + x, 16);
+        std::memcpy(&ry, rys + row + x, 16);
+        std::memcpy(&fp4, fps + row + x, 16);
+        std::memcpy(&lk, leak + row + x, 16);
+      } else {
+        for (int j = 0; j < 4; ++j) {  // lanes past the tile repeat its last pixel
+          const std::size_t i = row + x + std::min(j, nl - 1);
+          rx[j] = rxs[i];
+          ry[j] = rys[i];
+          fp4[j] = fps[i];
+          lk[j] = leak[i];
+        }
+      }
+      v4f bz = big, bu = {0, 0, 0, 0}, bv = bu, bd = bu;
+      v4i sel = {-1, -1, -1, -1};
+      for (int k = 0; k < ncand; ++k) {
+        const RenderPlane& p = rp[cd[k]];
+        // Nearest first: once every lane has a hit nearer than this plane can be, stop.
+        if (p.zmin >= std::max(std::max(bz[0], bz[1]), std::max(bz[2], bz[3]))) break;
+        const v4f den = p.nx * rx + p.ny * ry + p.nz;
+        const v4f z = p.d / den;
+        const v4f u = z * (p.ux * rx + p.uy * ry + p.uz) - p.ou;
+        const v4f v = z * (p.vx * rx + p.vy * ry + p.vz) - p.ov;
+        const v4i ok = (z > zclip) & (z < bz) & (u >= p.ulo) & (u <= p.uhi) & (v >= p.vlo) & (v <= p.vhi);
+        bz = ok ? z : bz;
+        bu = ok ? u : bu;
+        bv = ok ? v : bv;
+        bd = ok ? den : bd;
+        sel = ok ? v4i{cd[k], cd[k], cd[k], cd[k]} : sel;
+      }
+      // Shading: plane constants per lane.
+      const v4i hit = sel >= 0;
+      v4f pa, pb, kfp;
+      const Texture* tex[4];
+      bool same = true, textured = true, any_tex = false;
+      v4i tl;  // lanes on a textured plane
+      if (sel[0] >= 0 && sel[0] == sel[1] && sel[0] == sel[2] && sel[0] == sel[3]) {  // one plane
+        const RenderPlane& p = rp[sel[0]];
+        pa = v4f{p.a, p.a, p.a, p.a};
+        pb = v4f{p.b, p.b, p.b, p.b};
+        kfp = v4f{p.kfp, p.kfp, p.kfp, p.kfp};
+        tex[0] = tex[1] = tex[2] = tex[3] = p.tex;
+        textured = any_tex = p.tex != nullptr;
+        const int32_t m = textured ? -1 : 0;
+        tl = v4i{m, m, m, m};
+      } else {
+        for (int j = 0; j < 4; ++j) {
+          const RenderPlane* p = sel[j] >= 0 ? &rp[sel[j]] : nullptr;
+          pa[j] = p != nullptr ? p->a : 0.0f;
+          pb[j] = p != nullptr ? p->b : sky;
+          kfp[j] = p != nullptr ? p->kfp : 1.0f;
+          tex[j] = p != nullptr ? p->tex : nullptr;
+          tl[j] = tex[j] != nullptr ? -1 : 0;
+          same = same && tex[j] == tex[0];
+          textured = textured && tex[j] != nullptr;
+          any_tex = any_tex || tex[j] != nullptr;
+        }
+      }
+      const v4i lane_ok = v4i{0, 1, 2, 3} < nl;
+      zmin4 = (hit & lane_ok) ? (bz < zmin4 ? bz : zmin4) : zmin4;
+      v4f L = pb;
+      if (any_tex) {
+        const v4f lod = FastLog2v(kfp * fp4 / (bd * bd));
+        const v4i counted = tl & lane_ok;
+        lod_min4 = counted ? (lod < lod_min4 ? lod : lod_min4) : lod_min4;
+        alias4 -= counted & (lod < alias_lod);
+        v4f sample;
+        if (same && textured) {
+          sample = tex[0]->Sample4(bu, bv, lod);
+        } else {
+          for (int j = 0; j < 4; ++j) sample[j] = tex[j] != nullptr ? tex[j]->Sample(bu[j], bv[j], lod[j]) : 0.0f;
+        }
+        L = tl ? pb + pa * sample : pb;
+      }
+      const v4f out = L + lk * leak_t;
+      if (nl == 4) {
+        std::memcpy(lrow + x, &out, 16);
+      } else {
+        for (int j = 0; j < nl; ++j) lrow[x + j] = out[j];
+      }
+    }
+  }
+  float zmin = std::min(std::min(zmin4[0], zmin4[1]), std::min(zmin4[2], zmin4[3]));
+  min_lod = std::min(std::min(lod_min4[0], lod_min4[1]), std::min(lod_min4[2], lod_min4[3]));
+  aliased += alias4[0] + alias4[1] + alias4[2] + alias4[3];
+  const float invz = zmin < 1e29f ? 1.0f / zmin : 0.0f;
+  // Pass 2: threshold crossings (ESIM) against the previous render.
+  auto crossings = [&](std::size_t i, float ln, float lp) {
+    float ref = refs[i];
+    const float cp = cps[i], cm = cms[i];
+    if (!(ln >= ref + cp || ln <= ref - cm)) return;
+    const float dl = ln - lp;
+    const float inv = dl != 0.0f ? 1.0f / dl : 0.0f;
+    const bool on = ln >= ref + cp;
+    const float step = on ? cp : -cm;
+    const uint64_t pix_key = (static_cast<uint64_t>(i) << 1) | (on ? 1u : 0u);
+    int64_t tl = tlast[i];
+    for (;;) {
+      const float cross = ref + step;
+      if (on ? !(ln >= cross) : !(ln <= cross)) break;
+      ref = cross;
+      double frac = dl != 0.0f ? static_cast<double>((cross - lp) * inv) : 1.0;
+      frac = std::clamp(frac, 0.0, 1.0);
+      int64_t te = tau + static_cast<int64_t>(frac * span_d + 0.5);
+      te = std::clamp(te, tau + 1, t_new);
+      if (te - tl >= refr) {
+        out.push_back((static_cast<uint64_t>(te - base) << kPixBits) | pix_key);
+        tl = te;
+        ++signal;
+      } else {
+        ++dropped;
+      }
+    }
+    tlast[i] = tl;
+    refs[i] = ref;
+  };
+  for (int y = yb; y < ye; ++y) {
+    const float* lrow = lbuf.data() + static_cast<std::size_t>(y - yb) * tw - xb;
+    const std::size_t row = static_cast<std::size_t>(y) * c.width;
+    if (!emit) {
+      for (int x = xb; x < xe; ++x) {
+        const std::size_t i = row + x;
+        const float ln = lrow[x];
+        lprev[i] = ln;
+        if (random_ref) {
+          const double u = ToUnit(HashKeys(seed, i, kKeyRef, static_cast<uint64_t>(ci)));
+          refs[i] = static_cast<float>(ln - cps[i] + (cps[i] + cms[i]) * u);  // no pending crossing: L - C+ < ref < L + C-
+        } else {
+          refs[i] = ln;
+        }
+      }
+      continue;
+    }
+    int x = xb;
+    for (; x + 4 <= xe; x += 4) {  // four pixels: most cross no threshold
+      const std::size_t i = row + x;
+      v4f ln, lp, ref, cp, cm;
+      std::memcpy(&ln, lrow + x, 16);
+      std::memcpy(&lp, lprev + i, 16);
+      std::memcpy(&ref, refs + i, 16);
+      std::memcpy(&cp, cps + i, 16);
+      std::memcpy(&cm, cms + i, 16);
+      std::memcpy(lprev + i, &ln, 16);
+      const v4i fire = (ln >= ref + cp) | (ln <= ref - cm);
+      if (!(fire[0] | fire[1] | fire[2] | fire[3])) continue;
+      for (int j = 0; j < 4; ++j) {
+        if (fire[j]) crossings(i + j, ln[j], lp[j]);
+      }
+    }
+    for (; x < xe; ++x) {
+      const std::size_t i = row + x;
+      const float ln = lrow[x], lp = lprev[i];
+      lprev[i] = ln;
+      crossings(i, ln, lp);
+    }
+  }
+  ts.invz = invz;
+  ts.tau = t_new;
+  ts.min_lod = min_lod;
+  ts.signal += signal;
+  ts.dropped += dropped;
+  ts.aliased += aliased;
+  ts.pixels += static_cast<int64_t>(xe - xb) * (ye - yb);
+}
+
+// Shot-noise and hot-pixel events of camera ci in the absolute millisecond `epoch`, restricted to
+// (t0, t1]; a function of (seed, camera, epoch) only.
+void EventSimulator::Impl::Noise(int ci, int64_t epoch, std::vector<uint64_t>* out) const {
+  const Cam& c = cams[static_cast<std::size_t>(ci)];
+  const int64_t e0 = epoch * kEpochNs;
+  const uint64_t np = static_cast<uint64_t>(c.width) * c.height;
+  const uint64_t ekey = static_cast<uint64_t>(epoch);
+  auto push = [&](int64_t t, uint64_t pix, bool on) {
+    if (t <= t0 || t > t1) return;
+    out->push_back((static_cast<uint64_t>(t - base) << kPixBits) | (pix << 1) | (on ? 1u : 0u));
+  };
+  if (sensor.shot_noise_hz > 0.0) {
+    const uint64_t stream = (static_cast<uint64_t>(ci) << 8) | kKeyShot;
+    const int64_t n = PoissonFromHash(sensor.shot_noise_hz * static_cast<double>(np) * 1e-9 * kEpochNs,
+                                      HashKeys(seed, ekey, stream, ~0ULL));
+    for (int64_t k = 0; k < n; ++k) {
+      const uint64_t h = HashKeys(seed, ekey, stream, static_cast<uint64_t>(k));
+      const uint64_t pix = static_cast<uint64_t>((static_cast<unsigned __int128>(h) * np) >> 64);
+      const uint64_t h2 = Mix64(h);
+      const int64_t t = e0 + static_cast<int64_t>((h2 >> 11) % static_cast<uint64_t>(kEpochNs));
+      push(t, pix, (h2 & 1u) != 0);
+    }
+  }
+  for (std::size_t j = 0; j < c.hot_pix.size(); ++j) {
+    const uint64_t stream = (static_cast<uint64_t>(ci) << 8) | kKeyHotEv;
+    const uint64_t hk = HashKeys(seed, ekey, stream, j << 20);
+    const int64_t n = PoissonFromHash(c.hot_rate[j] * 1e-9 * kEpochNs, hk);
+    for (int64_t k = 0; k < n; ++k) {
+      const uint64_t h = Mix64(hk + static_cast<uint64_t>(k) + 1);
+      push(e0 + static_cast<int64_t>((h >> 11) % static_cast<uint64_t>(kEpochNs)), static_cast<uint64_t>(c.hot_pix[j]),
+           (h & 1u) != 0);
+    }
+  }
+}
+
+void EventSimulator::Impl::Emit(int64_t release, const Sink& sink, bool final) {
+  std::vector<EventArray> chunk(cams.size());
+  const uint64_t limit = final ? std::numeric_limits<uint64_t>::max()
+                               : (static_cast<uint64_t>(release - base + 1) << kPixBits);
+  for (std::size_t ci = 0; ci < cams.size(); ++ci) {
+    Cam& c = cams[ci];
+    // Noise of every epoch that starts by the release time (its later events stay pending).
+    const int64_t last_epoch = (final ? t1 : release) / kEpochNs;
+    for (; c.next_epoch <= last_epoch; ++c.next_epoch) Noise(static_cast<int>(ci), c.next_epoch, &c.fresh);
+    std::sort(c.fresh.begin(), c.fresh.end());
+    c.merged.resize(c.kept.size() + c.fresh.size());
+    std::merge(c.kept.begin(), c.kept.end(), c.fresh.begin(), c.fresh.end(), c.merged.begin());
+    c.fresh.clear();
+    const std::size_t n = static_cast<std::size_t>(std::lower_bound(c.merged.begin(), c.merged.end(), limit) - c.merged.begin());
+    EventArray& ea = chunk[ci];
+    ea.reserve(n);
+    CameraSimStats& cs = stats.cameras[ci];
+    for (std::size_t k = 0; k < n; ++k) {
+      const uint64_t key = c.merged[k];
+      const int64_t t = static_cast<int64_t>(key >> kPixBits) + base;
+      const uint32_t pix = static_cast<uint32_t>((key & ((1u << kPixBits) - 1)) >> 1);
+      ea.push_back(static_cast<uint16_t>(pix % static_cast<uint32_t>(c.width)),
+                   static_cast<uint16_t>(pix / static_cast<uint32_t>(c.width)), t, static_cast<uint8_t>(key & 1u));
+      const std::size_t bin = static_cast<std::size_t>((t - t0 - 1) / kBinNs);
+      if (cs.counts_10ms.size() <= bin) cs.counts_10ms.resize(bin + 1, 0);
+      ++cs.counts_10ms[bin];
+    }
+    c.kept.assign(c.merged.begin() + static_cast<std::ptrdiff_t>(n), c.merged.end());
+  }
+  bool any = false;
+  for (const auto& e : chunk) any = any || !e.empty();
+  if (any) sink(chunk);
+}
+
+void EventSimulator::Run(int64_t t0_ns, int64_t t1_ns, const Sink& sink, const ProgressFn& progress) {
+  Impl& m = *impl_;
+  TSB_ENSURE(t0_ns >= 0, ConfigError, "simulation times must be >= 0, got {}", t0_ns);
+  TSB_ENSURE(t1_ns > t0_ns, ConfigError, "simulation interval is empty: [{}, {}]", FormatStampSec(t0_ns),
+             FormatStampSec(t1_ns));
+  TSB_ENSURE(t0_ns >= m.spline.t_begin_ns() && t1_ns <= m.spline.t_end_ns(), DataError,
+             "simulation interval [{}, {}] is outside the trajectory [{}, {}]", FormatStampSec(t0_ns),
+             FormatStampSec(t1_ns), FormatStampSec(m.spline.t_begin_ns()), FormatStampSec(m.spline.t_end_ns()));
+  const int64_t wall0 = WallNs();
+  m.t0 = t0_ns;
+  m.t1 = t1_ns;
+  m.base = t0_ns - 1;
+  m.stats = SimStats();
+  m.stats.cameras.resize(m.cams.size());
+  for (auto& c : m.cams) {
+    c.next_epoch = (t0_ns + 1) / kEpochNs;  // first epoch that can hold a time > t0
+    c.kept.clear();
+    c.fresh.clear();
+    std::fill(c.tlast.begin(), c.tlast.end(), std::numeric_limits<int64_t>::min() / 2);
+    for (auto& ts : c.tiles) {
+      ts.fcache = ts.fnow = ts.fnext = ts.invz = 0.0f;
+      ts.signal = ts.dropped = ts.pixels = ts.aliased = ts.candidates = 0;
+      ts.min_lod = 1e30f;
+    }
+  }
+  const double lambda = m.render.max_motion_px;
+  const int64_t dt_min = std::max<int64_t>(1, std::llround(m.render.min_interval_us * 1e3));
+  const int64_t dt_max = std::max<int64_t>(dt_min, std::llround(m.render.max_interval_ms * 1e6));
+  const double margin = m.render.per_tile_schedule ? m.render.schedule_margin : 1.0;
+  const double step_fraction = m.render.per_tile_schedule ? m.render.step_fraction : 1.0;
+
+  auto set_pose = [&](int64_t t, bool planes) {
+    const SplineState st = m.spline.Evaluate(t);
+    for (auto& c : m.cams) CameraTwist(st, c.cam.T_left_cam, &c.v, &c.w);
+    if (!planes) return;
+    m.pool.ParallelFor(m.cams.size(), [&](std::size_t ci) {
+      Cam& c = m.cams[ci];
+      const RayTable& r = c.cam.rays;
+      CameraPlanes<float>(m.scene, st.T_world_body * c.cam.T_left_cam, kZClip, r.x_min, r.x_max, r.y_min, r.y_max,
+                          &c.planes);
+      m.MakeRenderPlanes(&c);
+    });
+  };
+  std::atomic<std::size_t> next{0};
+  auto render_work = [&](int64_t t_new, bool emit) {
+    next = 0;
+    const std::size_t n = m.work.size();
+    const int nt = std::min<int>(m.pool.num_threads(), static_cast<int>(std::max<std::size_t>(1, n)));
+    m.pool.ParallelForRange(static_cast<std::size_t>(nt), [&](std::size_t, std::size_t, int) {
+      for (std::size_t k = next++; k < n; k = next++) m.RenderTile(m.work[k].first, m.work[k].second, t_new, emit);
+    });
+    m.stats.tile_renders += static_cast<int64_t>(n);
+  };
+  std::vector<float> cam_fmax(m.cams.size());
+  auto flows = [&](bool next_slot) {
+    m.pool.ParallelFor(m.cams.size(), [&](std::size_t ci) { cam_fmax[ci] = m.Flows(m.cams[ci], next_slot); });
+    float fmax = 0.0f;
+    for (float f : cam_fmax) fmax = std::max(fmax, f);
+    return fmax;
+  };
+
+  // Initial render (no events).
+  set_pose(t0_ns, true);
+  m.work.clear();
+  for (int ci = 0; ci < static_cast<int>(m.cams.size()); ++ci) {
+    for (int t = 0; t < static_cast<int>(m.cams[static_cast<std::size_t>(ci)].tiles.size()); ++t) m.work.emplace_back(ci, t);
+  }
+  for (auto& c : m.cams) {
+    for (auto& ts : c.tiles) ts.tau = t0_ns;
+  }
+  render_work(t0_ns, false);
+  for (auto& c : m.cams) {
+    for (auto& ts : c.tiles) ts.min_lod = 1e30f, ts.aliased = 0, ts.pixels = 0, ts.candidates = 0;
+  }
+  float fnow_max = flows(false);
+  for (auto& c : m.cams) {
+    for (auto& ts : c.tiles) ts.fcache = ts.fnow;
+  }
+  int64_t t = t0_ns, last_emit = t0_ns;
+  int64_t step_no = 0;
+  while (t < t1_ns) {
+    // Step size from the flow now and at the candidate next time (one refinement).
+    auto step_for = [&](float f) {
+      const double dt = f > 0.0f ? step_fraction * lambda / f * 1e9 : static_cast<double>(dt_max);
+      return std::clamp<int64_t>(static_cast<int64_t>(dt), dt_min, dt_max);
+    };
+    int64_t dt = step_for(fnow_max);
+    int64_t t_next = std::min(t1_ns, t + dt);
+    set_pose(t_next, false);
+    float fnext_max = flows(true);
+    const int64_t dt2 = step_for(std::max(fnow_max, fnext_max));
+    if (dt2 < dt && t_next < t1_ns) {
+      dt = dt2;
+      t_next = std::min(t1_ns, t + dt);
+      set_pose(t_next, false);
+      fnext_max = flows(true);
+    }
+    m.stats.max_flow_bound_px_s = std::max(m.stats.max_flow_bound_px_s, static_cast<double>(std::max(fnow_max, fnext_max)));
+    const int64_t t_after = t_next + dt;
+    const bool last = t_next >= t1_ns;
+    m.work.clear();
+    for (int ci = 0; ci < static_cast<int>(m.cams.size()); ++ci) {
+      Cam& c = m.cams[static_cast<std::size_t>(ci)];
+      for (int k = 0; k < static_cast<int>(c.tiles.size()); ++k) {
+        TileState& ts = c.tiles[static_cast<std::size_t>(k)];
+        bool r = last || !m.render.per_tile_schedule;
+        if (!r) {
+          const int64_t wait = t_after - ts.tau;
+          const double f = std::max({ts.fcache, ts.fnow, ts.fnext});
+          r = wait > dt_max || static_cast<double>(wait) * 1e-9 * f > margin * lambda;
+        }
+        ts.render = r;
+        if (r) m.work.emplace_back(ci, k);
+      }
+    }
+    if (!m.work.empty()) {
+      set_pose(t_next, true);
+      render_work(t_next, true);
+    }
+    // Rendered tiles: new depth, so refresh the flow bounds (the neighbours' too).
+    fnow_max = flows(false);
+    for (auto& c : m.cams) {
+      for (auto& ts : c.tiles) {
+        if (ts.render) ts.fcache = ts.fnow;
+      }
+    }
+    // Gather new events (tile order) and release what every tile has passed.
+    int64_t release = t_next;
+    for (std::size_t ci = 0; ci < m.cams.size(); ++ci) {
+      Cam& c = m.cams[ci];
+      for (std::size_t k = 0; k < c.tiles.size(); ++k) {
+        release = std::min(release, c.tiles[k].tau);
+        if (!c.tiles[k].render) continue;
+        const auto& buf = m.tile_out[static_cast<std::size_t>(m.tile_offset[ci]) + k];
+        c.fresh.insert(c.fresh.end(), buf.begin(), buf.end());
+      }
+    }
+    t = t_next;
+    ++step_no;
+    if (last || release - last_emit >= 2 * kNsPerMs) {
+      m.Emit(release, sink, last);
+      last_emit = release;
+      if (progress) {
+        m.stats.steps = step_no;
+        m.stats.wall_s = static_cast<double>(WallNs() - wall0) * 1e-9;
+        progress(t, m.stats);
+      }
+    }
+  }
+  m.stats.steps = step_no;
+  for (std::size_t ci = 0; ci < m.cams.size(); ++ci) {
+    CameraSimStats& cs = m.stats.cameras[ci];
+    float min_lod = 1e30f;
+    for (const auto& ts : m.cams[ci].tiles) {
+      cs.signal_events += ts.signal;
+      cs.refractory_dropped += ts.dropped;
+      cs.pixel_renders += ts.pixels;
+      cs.aliased_renders += ts.aliased;
+      cs.candidate_tests += ts.candidates;
+      min_lod = std::min(min_lod, ts.min_lod);
+    }
+    cs.max_texel_px = min_lod < 1e29f ? m.texel_px * std::exp2(std::max(0.0f, -min_lod)) : 0.0;
+    int64_t total = 0;
+    for (int64_t v : cs.counts_10ms) total += v;
+    cs.noise_events = total - cs.signal_events;
+  }
+  m.stats.wall_s = static_cast<double>(WallNs() - wall0) * 1e-9;
+}
+
+}  // namespace the_sean

@@ -1,0 +1,98 @@
+// Simulator throughput: pixel renders and events per second of the event simulator core, texture
+// sampling, and whole twins written in their real layouts (events generated and written per
+// second of CPU, one thread).
+
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "the_sean/events/sim/event_simulator.hpp"
+#include "the_sean/events/sim/twin.hpp"
+#include "the_sean/util/log.hpp"
+#include "the_sean/util/time.hpp"
+
+namespace the_sean {
+namespace {
+
+// A camera translating and rotating in front of a textured wall with a box.
+struct PlaneRig {
+  std::vector<Texture> tex;
+  Scene scene;
+  Se3Spline spline;
+  std::vector<SimCamera> cams;
+  PlaneRig(int width, int height, double f) {
+    TextureOptions o;
+    tex.push_back(Texture::Generate(o, 1));
+    SimCamera c;
+    c.rays = RayTable::Pinhole(width, height, f, f, 0.5 * (width - 1), 0.5 * (height - 1));
+    cams.push_back(c);
+    const double z = 2.0;
+    scene.planes.push_back(MakeRect(Vec3(-20, -20, z), Vec3::UnitX(), Vec3::UnitY(), 40, 40, 0, "wall"));
+    AddBox(&scene, Vec3(0.2, 0.5, 1.2), Vec3::UnitX(), -Vec3::UnitY(), 0.5, 0.4, 0.6, 0, 0.2, "box");
+    for (auto& p : scene.planes) p.texel_m = 0.35 * 1.0 * c.rays.alpha_min;
+    Trajectory k;
+    for (int i = 0; i <= 200; ++i) {
+      const double t = i * 0.01;
+      k.Push(i * 10 * kNsPerMs, MakeSE3(Eigen::Quaterniond(Eigen::AngleAxisd(0.3 * std::sin(t), Vec3::UnitY())),
+                                        Vec3(0.5 * std::sin(2 * t), 0.2 * std::cos(t), 0.1 * t)));
+    }
+    spline = Se3Spline(k);
+  }
+};
+
+void BM_SimulatorCore(benchmark::State& state) {
+  SetLogLevel(LogLevel::kQuiet);
+  const int w = static_cast<int>(state.range(0)), h = w * 3 / 4;
+  PlaneRig rig(w, h, 0.8 * w);
+  SensorOptions sensor;
+  RenderOptions render;
+  render.per_tile_schedule = state.range(1) != 0;
+  int64_t events = 0, pixels = 0;
+  for (auto _ : state) {
+    EventSimulator sim(rig.scene, &rig.tex, rig.spline, rig.cams, sensor, render, 0.35, 1.0, 1, 1);
+    sim.Run(0, kNsPerSec / 2, [&](const std::vector<EventArray>& c) { events += static_cast<int64_t>(c[0].size()); });
+    pixels += sim.stats().cameras[0].pixel_renders;
+  }
+  state.counters["events_per_s"] = benchmark::Counter(static_cast<double>(events), benchmark::Counter::kIsRate);
+  state.counters["pixel_renders_per_s"] = benchmark::Counter(static_cast<double>(pixels), benchmark::Counter::kIsRate);
+  state.counters["ns_per_pixel_render"] =
+      benchmark::Counter(static_cast<double>(pixels), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_SimulatorCore)->Args({240, 1})->Args({346, 1})->Args({640, 1})->Args({640, 0})->Unit(benchmark::kMillisecond);
+
+void BM_TextureSample(benchmark::State& state) {
+  TextureOptions o;
+  const Texture t = Texture::Generate(o, 3);
+  float acc = 0.0f;
+  int64_t n = 0;
+  for (auto _ : state) {
+    for (int y = 0; y < 64; ++y) {
+      for (int x = 0; x < 256; ++x) acc += t.Sample(100.0f + 2.86f * x, 300.0f + 2.86f * y, 0.4f);
+    }
+    n += 64 * 256;
+  }
+  benchmark::DoNotOptimize(acc);
+  state.counters["ns_per_sample"] = benchmark::Counter(static_cast<double>(n), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_TextureSample);
+
+// A whole twin (demo preset, 0.5 s) generated and written, one thread.
+void BM_TwinDemo(benchmark::State& state) {
+  SetLogLevel(LogLevel::kQuiet);
+  const std::string dir = (std::filesystem::temp_directory_path() / "tsb_bench_twin").string();
+  TwinOptions o = PresetOptions("demo");
+  o.duration_s = 0.5;
+  o.threads = 1;
+  int64_t events = 0;
+  for (auto _ : state) {
+    const TwinResult r = SimulateTwin(o, dir);
+    events += r.left.events + r.right.events;
+  }
+  std::filesystem::remove_all(dir);
+  state.counters["events_per_s"] = benchmark::Counter(static_cast<double>(events), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_TwinDemo)->Unit(benchmark::kSecond)->Iterations(1);
+
+}  // namespace
+}  // namespace the_sean

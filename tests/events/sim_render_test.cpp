@@ -1,0 +1,101 @@
+// Ray casting: exact depth of planes, nearest hit, ray tables of the real calibrations.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "events/sim_test_util.hpp"
+#include "testing/test_utils.hpp"
+#include "the_sean/geometry/calibration_io.hpp"
+#include "the_sean/util/rng.hpp"
+
+namespace the_sean {
+namespace {
+
+TEST(RenderDepth, FrontoParallelPlaneDepthIsExact) {
+  const RayTable rays = RayTable::Pinhole(40, 30, 35.0, 35.0, 19.5, 14.5);
+  const double z0 = 2.5;
+  const Scene scene = testing::FrontoParallelPlane(z0, 10.0, 0.01);
+  std::vector<double> depth;
+  std::vector<int> plane;
+  RenderDepth(scene, rays, SE3::Identity(), &depth, &plane);
+  for (std::size_t i = 0; i < depth.size(); ++i) {
+    ASSERT_EQ(depth[i], z0) << "pixel " << i;  // bit-exact: n . r = 1, d = z0
+    ASSERT_EQ(plane[i], 0);
+  }
+}
+
+TEST(RenderDepth, PlaneFacingARotatedCameraHasConstantDepth) {
+  // Camera rotated and translated; plane parallel to its image plane at depth z0 in its frame.
+  const RayTable rays = RayTable::Pinhole(40, 30, 35.0, 35.0, 19.5, 14.5);
+  const SE3 T_world_cam = MakeSE3(Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Vec3(0.2, 1.0, 0.4).normalized())),
+                                  Vec3(12.0, -3.0, 40.0));
+  const double z0 = 3.75;
+  Scene scene;
+  ScenePlane p = MakeRect(T_world_cam * Vec3(-8, -8, z0), T_world_cam.linear() * Vec3::UnitX(),
+                          T_world_cam.linear() * Vec3::UnitY(), 16, 16, 0, "facing");
+  scene.planes.push_back(p);
+  std::vector<double> depth;
+  RenderDepth(scene, rays, T_world_cam, &depth);
+  for (double z : depth) ASSERT_NEAR(z, z0, 1e-12 * z0);
+}
+
+TEST(RenderDepth, NearestPlaneWinsAndHolesAreZero) {
+  const RayTable rays = RayTable::Pinhole(40, 30, 35.0, 35.0, 19.5, 14.5);
+  Scene scene = testing::FrontoParallelPlane(4.0, 10.0, 0.01);
+  // A small square at 1.5 m covering the centre, and a region with nothing (far right).
+  scene.planes.push_back(MakeRect(Vec3(-0.1, -0.1, 1.5), Vec3::UnitX(), Vec3::UnitY(), 0.2, 0.2, 0, "near"));
+  scene.planes[0].size_u = 10.0 + 4.0 * 10.0 / 35.0;  // the wall ends 10 px right of the centre
+  std::vector<double> depth;
+  std::vector<int> plane;
+  RenderDepth(scene, rays, SE3::Identity(), &depth, &plane);
+  const auto at = [&](int x, int y) { return depth[static_cast<std::size_t>(y) * 40 + x]; };
+  EXPECT_EQ(at(20, 15), 1.5);    // centre: the near square occludes the wall
+  EXPECT_EQ(at(5, 15), 4.0);     // wall
+  EXPECT_EQ(at(35, 15), 0.0);    // beyond the wall's edge: no hit
+  // The square spans +-0.1 m at 1.5 m: +-2.33 px around the centre 19.5.
+  EXPECT_EQ(at(18, 15), 1.5);
+  EXPECT_EQ(at(17, 15), 4.0);
+}
+
+TEST(RayTable, RealCalibrationsReprojectToTheirPixels) {
+  const StereoRig rigs[] = {
+      LoadEsvoCalibration(testing::SharedData("calib/rpg/left.yaml"), testing::SharedData("calib/rpg/right.yaml")),
+      LoadKalibrCamchain(testing::SharedData("calib/mvsec/camchain-imucam-indoor_flying.yaml")),
+      LoadDsecCamToCam(testing::SharedData("calib/dsec/zurich_city_04_a/cam_to_cam.yaml"))};
+  for (const auto& rig : rigs) {
+    for (const CameraIntrinsics* cam : {&rig.left, &rig.right}) {
+      const RayTable r = RayTable::FromCamera(*cam);
+      double worst = 0.0;
+      for (int y = 0; y < r.height; y += 3) {
+        for (int x = 0; x < r.width; x += 3) {
+          const std::size_t i = static_cast<std::size_t>(y) * r.width + x;
+          Vec2 px;
+          ASSERT_TRUE(cam->Project(Vec3(r.x[i], r.y[i], 1.0), &px));
+          worst = std::max(worst, (px - Vec2(x, y)).norm());
+        }
+      }
+      EXPECT_LT(worst, 1e-6) << rig.source;
+      // The magnification bound is at least the focal length near the centre.
+      EXPECT_GT(r.mag_max, 0.95 * std::min(cam->fx, cam->fy)) << rig.source;
+      EXPECT_LT(r.alpha_min, 1.0 / (0.9 * std::max(cam->fx, cam->fy))) << rig.source;
+    }
+  }
+}
+
+TEST(Survey, NearestDistanceAndDepthRangeOfAPlane) {
+  testing::PinholeSpec spec;
+  const SimCamera cam = testing::PinholeCamera(spec);
+  const Scene scene = testing::FrontoParallelPlane(2.0, 10.0, 0.01);
+  const Se3Spline still = testing::ConstantVelocity(0, 1.0, Vec3::Zero());
+  const SurveyResult r = SurveyScene(scene, {cam}, still, 0, kNsPerSec / 2, 100 * kNsPerMs, 1);
+  // The principal point is between pixels: the closest ray is 0.5 px off axis.
+  EXPECT_NEAR(r.plane_near_m[0], 2.0, 2.0 * 1e-4);
+  EXPECT_NEAR(r.min_depth_m, 2.0, 1e-12);
+  EXPECT_NEAR(r.max_depth_m, 2.0, 1e-12);
+  EXPECT_EQ(r.max_nohit_fraction, 0.0);
+  EXPECT_EQ(r.max_flow_px_s, 0.0);
+}
+
+}  // namespace
+}  // namespace the_sean

@@ -1,0 +1,99 @@
+#include "the_sean/events/sim/texture.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "events/sim_test_util.hpp"
+#include "the_sean/util/error.hpp"
+#include "the_sean/util/thread_pool.hpp"
+
+namespace the_sean {
+namespace {
+
+TEST(TextureOptions, CheckRejectsAliasingTextures) {
+  TextureOptions o;
+  EXPECT_NO_THROW(CheckOptions(o, "texture"));
+  TextureOptions coarse = o;
+  coarse.texel_px = 0.6;  // texels larger than half a pixel at the nearest distance
+  EXPECT_THROW(CheckOptions(coarse, "texture"), ConfigError);
+  TextureOptions sharp = o;
+  sharp.edge_blur_px = 0.8;  // edges sharper than one pixel at the nearest distance
+  EXPECT_THROW(CheckOptions(sharp, "texture"), ConfigError);
+  try {
+    CheckOptions(coarse, "texture");
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("texture.texel_px"), std::string::npos) << e.what();
+  }
+}
+
+// Width between the 16% and 84% points of a rising edge profile (= 2 sigma for a Gaussian edge).
+double EdgeWidth(const std::vector<float>& row, double lo, double hi) {
+  auto cross = [&](double level) {
+    for (std::size_t i = 0; i + 1 < row.size(); ++i) {
+      const double a = std::exp(row[i]), b = std::exp(row[i + 1]);
+      if (a <= level && b > level) return i + (level - a) / (b - a);
+    }
+    return -1.0;
+  };
+  const double x16 = cross(lo + 0.16 * (hi - lo)), x84 = cross(lo + 0.84 * (hi - lo));
+  return x84 - x16;
+}
+
+TEST(Texture, EveryMipLevelKeepsTheEdgeBlurInItsOwnTexels) {
+  // A vertical bar with Gaussian edges of sigma0 = 3 texels: each level must show edges of sigma0
+  // of its own texels (the renderer's anti-aliasing at every distance relies on it).
+  const int log2n = 9, n = 1 << log2n;
+  const double sigma0 = 3.0;
+  const Texture t = testing::AnalyticTexture(log2n, 1.0, sigma0, [&](double u, double) {
+    const double a = 0.5 * (std::erf((u - 0.25 * n) / (std::sqrt(2.0) * sigma0)) -
+                            std::erf((u - 0.75 * n) / (std::sqrt(2.0) * sigma0)));
+    return std::log(0.1 + 0.8 * a);
+  });
+  ASSERT_EQ(t.levels(), log2n + 1);
+  for (int k = 0; k <= 4; ++k) {  // beyond, the bar (n/2 wide) is narrower than 6 sigma of the level
+    const int nk = n >> k;
+    const std::vector<float> lk = t.level(k);
+    std::vector<float> row(lk.begin(), lk.begin() + nk / 2);  // first half: rising edge at n/4
+    const double w = EdgeWidth(row, 0.1, 0.9);
+    EXPECT_NEAR(w, 2.0 * sigma0, 0.15 * 2.0 * sigma0) << "level " << k;
+  }
+  // The top level is the mean intensity (log of the mean of the linear values).
+  EXPECT_NEAR(std::exp(t.mean_log()), 0.1 + 0.8 * 0.5, 1e-3);
+}
+
+TEST(Texture, GenerationIsDeterministicAndThreadCountIndependent) {
+  TextureOptions o;
+  o.size_log2 = 8;
+  o.max_feature_frac = 0.25;
+  ThreadPool pool(2);
+  const Texture a = Texture::Generate(o, 42);
+  const Texture b = Texture::Generate(o, 42, &pool);
+  const Texture c = Texture::Generate(o, 43);
+  ASSERT_EQ(a.levels(), b.levels());
+  for (int k = 0; k < a.levels(); ++k) EXPECT_EQ(a.level(k), b.level(k)) << "level " << k;
+  EXPECT_NE(a.level(0), c.level(0));
+  // Edges at several scales: the texture has structure at level 0 and still at level 4.
+  EXPECT_GT(a.MeanGradient(0), 0.0);
+  EXPECT_GT(a.MeanGradient(4), 0.0);
+}
+
+TEST(Texture, TrilinearSampleIsContinuousInPositionAndLevel) {
+  TextureOptions o;
+  o.size_log2 = 8;
+  const Texture t = Texture::Generate(o, 5);
+  // Steps of 1/64 texel or 1/64 level change the sample by a bounded amount (no popping).
+  double worst_pos = 0.0, worst_lod = 0.0;
+  for (int i = 0; i < 2000; ++i) {
+    const float u = 3.0f + 0.031f * i, v = 100.0f + 0.017f * i, lod = 0.001f * i;
+    worst_pos = std::max(worst_pos, static_cast<double>(std::abs(t.Sample(u + 1.0f / 64, v, lod) - t.Sample(u, v, lod))));
+    worst_lod = std::max(worst_lod, static_cast<double>(std::abs(t.Sample(u, v, lod + 1.0f / 64) - t.Sample(u, v, lod))));
+  }
+  EXPECT_LT(worst_pos, 0.05);
+  EXPECT_LT(worst_lod, 0.05);
+  // Periodic.
+  EXPECT_NEAR(t.SampleLevel(10.3f, 20.7f, 0), t.SampleLevel(10.3f + t.size(), 20.7f + 2 * t.size(), 0), 1e-5);
+}
+
+}  // namespace
+}  // namespace the_sean

@@ -1,0 +1,173 @@
+// Digital twins end to end: short spans of real presets written in the real layouts, read back
+// by the readers, exact ground truth.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "testing/test_utils.hpp"
+#include "the_sean/events/sequence.hpp"
+#include "the_sean/events/sim/twin.hpp"
+#include "the_sean/util/error.hpp"
+#include "the_sean/util/fs.hpp"
+#include "the_sean/util/time.hpp"
+
+namespace the_sean {
+namespace {
+
+TwinOptions Short(const std::string& preset, double start_s, double duration_s) {
+  TwinOptions o = PresetOptions(preset);
+  o.data_dir = testing::SharedData("");
+  o.start_s = start_s;
+  o.duration_s = duration_s;
+  o.threads = 2;
+  o.texture.size_log2 = 10;  // smaller bank for test speed
+  return o;
+}
+
+// All events of a written twin through the dataset readers.
+StereoEvents ReadAll(const std::string& dir, Sequence* seq_out = nullptr) {
+  const Sequence seq = OpenSequence(dir);
+  auto src = seq.OpenEvents();
+  StereoEvents all;
+  while (src->ReadUntil(std::numeric_limits<int64_t>::max(), &all)) {
+  }
+  if (seq_out != nullptr) *seq_out = seq;
+  return all;
+}
+
+TEST(Twin, RpgTwinRoundTripsThroughTheReaderWithExactGroundTruth) {
+  testing::TempDir dir("rpg_twin");
+  const TwinResult r = SimulateTwin(Short("rpg_box", 2.0, 0.3), dir.path());
+  EXPECT_TRUE(FileExists(dir / "events_left.txt"));
+  EXPECT_TRUE(FileExists(dir / "calib/left.yaml"));
+  EXPECT_TRUE(FileExists(dir / "twin.yaml"));
+  Sequence seq;
+  const StereoEvents ev = ReadAll(dir.path(), &seq);
+  EXPECT_EQ(static_cast<int64_t>(ev.left.size()), r.left.events);
+  EXPECT_EQ(static_cast<int64_t>(ev.right.size()), r.right.events);
+  ASSERT_GT(r.left.events, 10000);
+  EXPECT_GT(ev.left.t_ns.front(), r.t_begin_ns);
+  EXPECT_LE(ev.left.t_ns.back(), r.t_end_ns);
+  // groundtruth.txt = the source poses inside the span.
+  const Trajectory src = ReadTum(testing::SharedData("trajectories/rpg/box.txt")).Slice(r.t_begin_ns, r.t_end_ns);
+  ASSERT_TRUE(seq.gt.has_value());
+  ASSERT_EQ(seq.gt->size(), src.size());
+  for (std::size_t i = 0; i < src.size(); ++i) {
+    EXPECT_EQ(seq.gt->stamp_ns(i), src.stamp_ns(i));
+    EXPECT_LT((seq.gt->pose(i).translation() - src.pose(i).translation()).norm(), 1e-9);
+  }
+  // Realistic rate for ESVO's rpg configuration: >= 1000 events per 10 ms while moving.
+  EXPECT_GE(r.left.median_10ms, 1000.0);
+  EXPECT_EQ(r.sim.cameras[0].aliased_renders, 0);
+  EXPECT_LE(r.sim.cameras[0].max_texel_px, 0.5);
+}
+
+TEST(Twin, GroundTruthDepthLiesOnTheNearestScenePlane) {
+  testing::TempDir dir("mvsec_twin");
+  const TwinResult r = SimulateTwin(Short("mvsec_indoor_flying1", 5.0, 0.2), dir.path());
+  EXPECT_TRUE(FileExists(dir / "indoor_flying1_data.hdf5"));
+  EXPECT_TRUE(FileExists(dir / "indoor_flying1_gt.hdf5"));
+  const TwinGroundTruth gt = LoadTwinGroundTruth(dir.path());
+  const int64_t t = (r.t_begin_ns + r.t_end_ns) / 2 + 1234567;
+  cv::Mat depth, disp;
+  gt.RenderRectifiedDepth(t, &depth, &disp);
+  ASSERT_EQ(depth.rows, gt.rig().rect_height);
+  ASSERT_EQ(depth.cols, gt.rig().rect_width);
+  const SE3 T = gt.PoseRectLeft(t);
+  const Mat34& P = gt.rig().P_left;
+  int hits = 0;
+  for (int y = 0; y < depth.rows; y += 7) {
+    for (int x = 0; x < depth.cols; x += 7) {
+      const double z = depth.at<double>(y, x);
+      if (z <= 0.0) continue;
+      ++hits;
+      EXPECT_NEAR(disp.at<double>(y, x), gt.rig().FocalBaseline() / z, 1e-9);
+      // Brute force over all planes: the nearest intersection of the pixel's ray.
+      const Vec3 ray_c((x - P(0, 2)) / P(0, 0), (y - P(1, 2)) / P(1, 1), 1.0);
+      const Vec3 o = T.translation(), d = T.linear() * ray_c;
+      double best = std::numeric_limits<double>::infinity();
+      for (const auto& pl : gt.scene().planes) {
+        const Vec3 n = pl.normal();
+        const double den = n.dot(d);
+        if (std::abs(den) < 1e-15) continue;
+        const double s = n.dot(pl.origin - o) / den;
+        if (s <= 0) continue;
+        const Vec3 q = o + s * d - pl.origin;
+        const double a = q.dot(pl.axis_u), b = q.dot(pl.axis_v);
+        if (a >= 0 && a <= pl.size_u && b >= 0 && b <= pl.size_v) best = std::min(best, s);
+      }
+      EXPECT_NEAR(z, best, 1e-9 * best) << "pixel " << x << "," << y;
+    }
+  }
+  EXPECT_EQ(hits, ((depth.rows + 6) / 7) * ((depth.cols + 6) / 7));  // the room encloses the flight
+  // MVSEC room: depth inside the dataset's range.
+  EXPECT_GE(r.depth_min_m, 0.9);
+  EXPECT_LE(r.depth_max_m, 9.0);
+}
+
+TEST(Twin, DsecTwinWritesTheDsecLayoutOnTheDsecClock) {
+  testing::TempDir dir("dsec_twin");
+  TwinOptions o = Short("dsec_zurich_city_04a", 10.0, 0.1);
+  const TwinResult r = SimulateTwin(o, dir.path());
+  EXPECT_TRUE(FileExists(dir / "events/left/events.h5"));
+  EXPECT_TRUE(FileExists(dir / "events/right/rectify_map.h5"));
+  EXPECT_TRUE(FileExists(dir / "calibration/cam_to_cam.yaml"));
+  const StereoEvents ev = ReadAll(dir.path());
+  EXPECT_EQ(static_cast<int64_t>(ev.left.size()), r.left.events);
+  // Seconds since UTC midnight (zurich_city_04_a is recorded around 10:08).
+  EXPECT_NEAR(NsToSec(ev.left.t_ns.front()), 36472.354460 + 10.0, 0.01);
+  // DSEC rates: >= 10000 events per 10 ms while driving; within the link's 50 Mev/s.
+  EXPECT_GE(r.left.median_10ms, 10000.0);
+  EXPECT_LE(r.left.max_10ms, 50e6 * 0.01);
+  EXPECT_EQ(r.sim.cameras[0].aliased_renders, 0);
+}
+
+TEST(Twin, OutputDoesNotDependOnTheThreadCount) {
+  testing::TempDir a("t1"), b("t2");
+  TwinOptions o = Short("rpg_desk", 3.0, 0.15);
+  o.threads = 1;
+  SimulateTwin(o, a.path());
+  o.threads = 2;
+  SimulateTwin(o, b.path());
+  for (const char* f : {"events_left.txt", "events_right.txt", "groundtruth.txt", "twin_knots.txt"}) {
+    EXPECT_EQ(ReadFile(a / f), ReadFile(b / f)) << f;
+  }
+}
+
+TEST(Twin, ASubSpanSeesTheSameSceneAsTheWholeWindow) {
+  const TwinGroundTruth* none = nullptr;
+  (void)none;
+  testing::TempDir a("span_a"), b("span_b");
+  SimulateTwin(Short("rpg_bin", 1.0, 0.1), a.path());
+  SimulateTwin(Short("rpg_bin", 6.0, 0.1), b.path());
+  const TwinGroundTruth ga = LoadTwinGroundTruth(a.path()), gb = LoadTwinGroundTruth(b.path());
+  ASSERT_EQ(ga.scene().planes.size(), gb.scene().planes.size());
+  for (std::size_t i = 0; i < ga.scene().planes.size(); ++i) {
+    EXPECT_EQ(ga.scene().planes[i].origin, gb.scene().planes[i].origin);
+  }
+}
+
+TEST(Twin, RejectsAliasingTexturesAndBadSpans) {
+  testing::TempDir dir("bad");
+  TwinOptions o = Short("rpg_box", 0.0, 0.1);
+  o.texture.texel_px = 0.7;
+  EXPECT_THROW(SimulateTwin(o, dir.path()), ConfigError);
+  o = Short("rpg_box", 100.0, 0.1);  // past the 15 s window
+  EXPECT_THROW(SimulateTwin(o, dir.path()), ConfigError);
+  EXPECT_THROW(PresetOptions("rpg_boxes"), UsageError);
+  EXPECT_THROW(SimulateTwin("rpg_box", dir.path(), "scene: {no_such_key: 1}"), ConfigError);
+}
+
+TEST(Twin, EstimateListsEveryPreset) {
+  for (const auto& p : TwinPresets()) {
+    TwinOptions o = PresetOptions(p.name);
+    o.data_dir = testing::SharedData("");
+    const TwinEstimate e = EstimateTwin(o);
+    EXPECT_GT(e.duration_s, 2.0) << p.name;
+    EXPECT_GT(e.expected_events, 1e5 * e.duration_s) << p.name;
+  }
+}
+
+}  // namespace
+}  // namespace the_sean
