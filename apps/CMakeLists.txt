@@ -4,6 +4,6 @@ add_executable(the_sean_bench
   cmd_info.cpp
   cmd_map.cpp
   cmd_run.cpp
-  cmd_simulate.cpp
+  cmd_simulate.cpp)
 target_link_libraries(the_sean_bench PRIVATE tsb::eval CLI11::CLI11)
 target_compile_definitions(the_sean_bench PRIVATE TSB_VERSION="${PROJECT_VERSION}")
