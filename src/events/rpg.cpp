@@ -13,6 +13,7 @@
 #include "the_sean/util/error.hpp"
 #include "the_sean/util/fs.hpp"
 #include "the_sean/util/parse.hpp"
+#include "the_sean/util/time.hpp"
 
 namespace the_sean::internal {
 namespace {
@@ -199,6 +200,11 @@ class RpgStream final : public CameraStream {
     if (!carry.empty()) handle(carry.data(), carry.data() + carry.size(), false);
     info_.num_events = count;
     if (count > 0) info_.t_end_ns = ParseStamp(last.data(), last.data() + last.size(), last_line);
+    // The full ordering check runs while streaming; a last stamp before the first one is caught here
+    // already, so that a window computed from [t_begin, t_end] never hides it.
+    TSB_ENSURE(count == 0 || info_.t_end_ns >= info_.t_begin_ns, DataError,
+               "{}:{}: timestamp goes backwards (last event at {:.9f} s is before the first at {:.9f} s)", path_,
+               last_line, NsToSec(info_.t_end_ns), NsToSec(info_.t_begin_ns));
   }
 
   int64_t ParseStamp(const char* b, const char* e, int64_t line) const {

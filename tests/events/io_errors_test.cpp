@@ -581,6 +581,14 @@ TEST_F(RpgErrors, RangeAndOrderViolations) {
   EXPECT_TRUE(ThrowsDataError([&] { ReadSequence(seq_); }, {left_ + ":1801:", "timestamp goes backwards"}));
 }
 
+// A last stamp before the first one is reported by the stream info (the run's time window comes from
+// it), not only while streaming.
+TEST_F(RpgErrors, LastStampBeforeFirstIsReportedByTheScan) {
+  SetLine(lines_.size(), "0.000000001 3 4 1");  // before every stamp of the file
+  EXPECT_TRUE(ThrowsDataError([&] { OpenSequence(seq_).OpenEvents()->left_info(); },
+                              {left_, "timestamp goes backwards", "before the first"}));
+}
+
 TEST_F(RpgErrors, CommentsBlankLinesAndCrlfAreAccepted) {
   std::string out = "# comment\n\n   \t\n";
   for (std::size_t i = 1; i < lines_.size(); ++i) out += lines_[i] + (i % 3 == 0 ? "\r\n" : "\n") + (i % 50 == 0 ? "# c\n" : "");
