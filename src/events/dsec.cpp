@@ -81,6 +81,9 @@ class DsecStream final : public CameraStream {
     if (n_ > 0) {
       info_.t_begin_ns = (t_offset_us_ + ReadT(0)) * 1000;
       info_.t_end_ns = (t_offset_us_ + ReadT(n_ - 1)) * 1000;
+      TSB_ENSURE(info_.t_end_ns >= info_.t_begin_ns, DataError,
+                 "{}: event {}: timestamp goes backwards in '/events/t' (last event before the first: {} us < {} us)", path,
+                 n_ - 1, ReadT(n_ - 1), ReadT(0));
     }
   }
 

@@ -14,6 +14,7 @@
 #include "formats.hpp"
 #include "hdf5_util.hpp"
 #include "the_sean/util/error.hpp"
+#include "the_sean/util/time.hpp"
 
 namespace the_sean::internal {
 namespace {
@@ -51,6 +52,9 @@ class MvsecStream final : public CameraStream {
     if (n_ > 0) {
       info_.t_begin_ns = ReadT(0);
       info_.t_end_ns = ReadT(n_ - 1);
+      TSB_ENSURE(info_.t_end_ns >= info_.t_begin_ns, DataError,
+                 "{}: event {}: timestamp goes backwards in '{}' (last event at {:.9f} s is before the first at {:.9f} s)",
+                 path, n_ - 1, dataset, NsToSec(info_.t_end_ns), NsToSec(info_.t_begin_ns));
     }
   }
 

@@ -304,6 +304,13 @@ TEST_F(DsecErrors, PixelPolarityAndTimeViolationsNameTheIndex) {
     Rewrite(DsecSets(a));
     EXPECT_TRUE(ThrowsDataError([&] { ReadSequence(seq_); }, {left_, "event 2000", "goes backwards"}));
   }
+  {
+    DsecArrays a = arrays_;
+    a.t.back() = a.t.front() - 1;  // the last event before the first: caught when the stream opens
+    Rewrite(DsecSets(a));
+    EXPECT_TRUE(ThrowsDataError([&] { OpenSequence(seq_).OpenEvents()->left_info(); },
+                                {left_, "goes backwards", "before the first"}));
+  }
 }
 
 TEST_F(DsecErrors, InconsistentMsToIdxOnSeek) {
@@ -475,6 +482,11 @@ TEST_F(MvsecErrors, EventViolations) {
   EXPECT_TRUE(ThrowsDataError([&] { ReadSequence(data_); }, {data_, "event 2500", "goes backwards"}));
   with(7, 2, std::nan(""));
   EXPECT_TRUE(ThrowsDataError([&] { ReadSequence(data_); }, {data_, "event 7", "not a finite time"}));
+  // The last event before the first: caught when the stream opens (the run's window comes from it).
+  const std::size_t last = left_rows_.size() / 4 - 1;
+  with(last, 2, left_rows_[2] - 1.0);
+  EXPECT_TRUE(ThrowsDataError([&] { OpenSequence(data_).OpenEvents()->left_info(); },
+                              {data_, fmt::format("event {}", last), "goes backwards", "before the first"}));
 }
 
 TEST_F(MvsecErrors, GroundTruthAndCalibration) {
