@@ -58,6 +58,46 @@ TEST(RenderDepth, NearestPlaneWinsAndHolesAreZero) {
   EXPECT_EQ(at(17, 15), 4.0);
 }
 
+TEST(RenderDepth, GroundPlaneEndingJustBehindTheCameraIsHitEverywhereBelowTheHorizon) {
+  // Regression (DSEC twin flood): a road rectangle whose near edge is close to the camera's z = 0
+  // plane is clipped at z_clip into a polygon with vertices ~1e4 ray units away; its culling
+  // polygon must still contain every ray that hits it. Camera 1.6 m above a 26 m wide road,
+  // looking along it; the road starts s metres behind the camera (s straddles the clip plane).
+  const RayTable rays = RayTable::Pinhole(64, 48, 40.0, 40.0, 31.5, 23.5);
+  const double h = 1.6;
+  for (double s : {-0.5, -1e-2, -1.1e-3, -1e-3, -9e-4, -1e-4, 0.0, 1e-4, 5e-4, 1e-3, 2e-3, 0.1, 1.0}) {
+    Scene scene;
+    // Camera frame: x right, y down, z forward; the road is the plane y = h, z from -s... to 20 m,
+    // slightly rotated about y so that its near edge is not parallel to the image rows.
+    const double yaw = 0.12;
+    const Vec3 ex(std::sin(yaw), 0.0, std::cos(yaw)), ey(std::cos(yaw), 0.0, -std::sin(yaw));
+    const Vec3 origin = Vec3(0.0, h, 0.0) - s * ex - 13.0 * ey;
+    scene.planes.push_back(MakeRect(origin, ex, ey, 20.0 + s, 26.0, 0, "road"));
+    std::vector<double> depth;
+    RenderDepth(scene, rays, SE3::Identity(), &depth);
+    std::vector<CameraPlane<float>> planes;
+    CameraPlanes<float>(scene, SE3::Identity(), 1e-3, rays.x_min, rays.x_max, rays.y_min, rays.y_max, &planes);
+    const TileGrid grid = TileGrid::Build(rays, 16);
+    std::vector<int32_t> cand;
+    for (int y = 0; y < rays.height; ++y) {
+      for (int x = 0; x < rays.width; ++x) {
+        const std::size_t i = static_cast<std::size_t>(y) * rays.width + x;
+        const double ry = rays.y[i], rx = rays.x[i];
+        const double z = h / ry;  // analytic depth of the plane y = h along (rx, ry, 1)
+        const Vec3 pt(rx * z, h, z);
+        const double along = pt.dot(ex) + s, lateral = pt.dot(ey) + 13.0;
+        const bool inside = ry > 0 && along > 0.05 && along < 20.0 + s - 0.05 && lateral > 0.05 && lateral < 25.95 &&
+                            z > 1e-3;
+        if (!inside) continue;
+        ASSERT_NEAR(depth[i], z, 1e-9 * z) << "s = " << s << ", pixel " << x << "," << y;
+        const int t = (y / 16) * grid.nx + x / 16;
+        TileCandidates(planes, grid, t, &cand);
+        ASSERT_EQ(cand.size(), 1u) << "s = " << s << ": tile " << t << " lost the road";
+      }
+    }
+  }
+}
+
 TEST(RayTable, RealCalibrationsReprojectToTheirPixels) {
   const StereoRig rigs[] = {
       LoadEsvoCalibration(testing::SharedData("calib/rpg/left.yaml"), testing::SharedData("calib/rpg/right.yaml")),

@@ -165,7 +165,8 @@ void CameraPlanes(const Scene& scene, const SE3& T_world_cam, double z_clip, dou
     p.by0 = static_cast<Real>(y0 - eps);
     p.by1 = static_cast<Real>(y1 + eps);
     p.plane = static_cast<int32_t>(k);
-    // Projected polygon, counter-clockwise, pushed outwards by eps (float rounding) for culling.
+    // Projected polygon, counter-clockwise (TileCandidates tests its edges with an outward
+    // margin; moving vertices instead is wrong for clipped polygons with far-away vertices).
     double area = 0.0;
     double qx[8], qy[8];
     for (int i = 0; i < np; ++i) {
@@ -175,17 +176,10 @@ void CameraPlanes(const Scene& scene, const SE3& T_world_cam, double z_clip, dou
     for (int i = 0; i < np; ++i) area += qx[i] * qy[(i + 1) % np] - qx[(i + 1) % np] * qy[i];
     const double span = std::max(x1 - x0, y1 - y0);
     if (std::abs(area) > 1e-6 * span * span && np <= 8) {
-      double cxm = 0.0, cym = 0.0;  // vertex centroid: inside the convex polygon
-      for (int i = 0; i < np; ++i) {
-        cxm += qx[i] / np;
-        cym += qy[i] / np;
-      }
-      const double grow = 1e-4 * (1.0 + span);
       for (int i = 0; i < np; ++i) {
         const int j = area > 0 ? i : np - 1 - i;
-        const double dx = qx[j] - cxm, dy = qy[j] - cym, dn = std::max(1e-12, std::hypot(dx, dy));
-        p.px[i] = static_cast<float>(qx[j] + grow * dx / dn + (dx >= 0 ? grow : -grow));
-        p.py[i] = static_cast<float>(qy[j] + grow * dy / dn + (dy >= 0 ? grow : -grow));
+        p.px[i] = static_cast<float>(qx[j]);
+        p.py[i] = static_cast<float>(qy[j]);
       }
       p.npoly = np;
     } else {

@@ -101,7 +101,10 @@ const TwinPreset& FindTwinPreset(const std::string& name) {
   TSB_THROW(UsageError, "unknown twin preset '{}'; allowed presets are {}", name, all);
 }
 
-void TwinOutputOptions::Check(const std::string& path) const { TSB_CHECK_RANGE(path, flush_events, 1000, 1 << 26); }
+void TwinOutputOptions::Check(const std::string& path) const {
+  TSB_CHECK_RANGE(path, flush_events, 1000, 1 << 26);
+  TSB_CHECK_RANGE(path, blosc_clevel, 1, 9);
+}
 
 void TwinOptions::Check(const std::string& path) const {
   FindTwinPreset(preset);
@@ -121,6 +124,10 @@ TwinOptions PresetOptions(const std::string& name) {
     case TwinFormat::kRpg:
       o.scene.near_m = 0.5;
       o.scene.num_objects = 6;
+      // DAVIS240C rates of the real sequences (0.4-0.9 Mev/s per camera, conventions.md C.4):
+      // the defaults (log contrast 0.8, C = 0.2) gave 1.4 Mev/s on the demo window.
+      o.texture.log_contrast = 0.55;
+      o.events.contrast_pos = o.events.contrast_neg = 0.3;
       break;
     case TwinFormat::kMvsec:
       o.scene.near_m = 1.0;
@@ -564,6 +571,7 @@ TwinResult SimulateTwin(const TwinOptions& options, const std::string& out_dir) 
     case TwinFormat::kDsec: {
       DsecWriteOptions w;
       w.compress = options.output.compress;
+      w.blosc_clevel = options.output.blosc_clevel;
       w.t_offset_us = s.s0 / kNsPerUs;
       writer = MakeDsecWriter(out_dir, s.rig, w);
       break;

@@ -8,6 +8,7 @@
 /// the optical axis: Z = d / (n . r) for the plane n . p = d (camera frame).
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -71,7 +72,7 @@ struct CameraPlane {
   Real bx0, bx1, by0, by1;   ///< bounding box of its projection on the z = 1 plane
   int32_t plane;             ///< index in Scene::planes
   int32_t npoly;             ///< vertices of the projected (clipped, convex) polygon, 0 = use the box only
-  float px[8], py[8];        ///< the polygon, counter-clockwise, slightly enlarged
+  float px[8], py[8];        ///< the polygon, counter-clockwise
 };
 
 /// Square tiles of a ray table with the bounding box of their rays (culling, scheduling).
@@ -101,9 +102,14 @@ void TileCandidates(const std::vector<CameraPlane<Real>>& planes, const TileGrid
     for (int k = 0; k < p.npoly && !separated; ++k) {
       const int k1 = k + 1 == p.npoly ? 0 : k + 1;
       const double ex = p.px[k1] - p.px[k], ey = p.py[k1] - p.py[k];
-      // Outward normal of a counter-clockwise polygon: (ey, -ex).
+      // Outward normal of a counter-clockwise polygon: (ey, -ex). Reference: the edge's endpoint
+      // nearer the origin (clipped polygons have far vertices with large float rounding); margin:
+      // float rounding of the vertices, ~0.05 px at DAVIS/Prophesee focal lengths.
+      const bool ka = std::abs(p.px[k]) + std::abs(p.py[k]) <= std::abs(p.px[k1]) + std::abs(p.py[k1]);
+      const double rx = ka ? p.px[k] : p.px[k1], ry = ka ? p.py[k] : p.py[k1];
+      const double margin = (1e-4 + 1e-6 * (std::abs(rx) + std::abs(ry))) * std::hypot(ex, ey);
       const double cx = ey > 0 ? x0 : x1, cy = ex > 0 ? y1 : y0;  // box corner furthest inside
-      separated = ey * (cx - p.px[k]) - ex * (cy - p.py[k]) > 0.0;
+      separated = ey * (cx - rx) - ex * (cy - ry) > margin;
     }
     if (!separated) out->push_back(static_cast<int32_t>(i));
   }

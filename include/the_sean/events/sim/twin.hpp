@@ -63,11 +63,13 @@ struct TwinOutputOptions {
   static constexpr bool kIsOptions = true;
   bool compress = true;        ///< DSEC: Blosc-zstd as distributed (false: uncompressed HDF5)
   int flush_events = 1 << 20;  ///< events buffered per camera before a writer append
+  int blosc_clevel = 1;        ///< DSEC: Blosc-zstd level (1: fastest; still real Blosc-zstd, ~5% larger than 5)
 
   template <class V>
   void Visit(V& v) {
     v("compress", compress);
     v("flush_events", flush_events);
+    v("blosc_clevel", blosc_clevel);
   }
   void Check(const std::string& path) const;
 };
