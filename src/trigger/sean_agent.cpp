@@ -138,7 +138,6 @@ SeanAgentDecision SeanAgent::Decide(std::shared_ptr<const SeanState> state, bool
   if (replay_.size() >= static_cast<std::size_t>(learn_.learn_start) && decisions_ % learn_.train_every_ticks == 0) {
     last_loss_ = TrainStep();
   }
-  ++decisions_;
 
   online_->Evaluate(*state, &eval_, &trace_scratch_);
   const SeanTrace& tr = online_->options().learn_input_gain ? trace_scratch_ : state->trace;
@@ -147,7 +146,8 @@ SeanAgentDecision SeanAgent::Decide(std::shared_ptr<const SeanState> state, bool
   SeanAgentDecision d;
   d.q_off = eval_.q[0];
   d.q_on = eval_.q[1];
-  d.epsilon = epsilon();
+  d.epsilon = epsilon();  // k = decisions before this one (or training steps so far)
+  ++decisions_;
   const double u = rng_.Uniform();
   const bool coin = rng_.Uniform() < 0.5;
   if (force_on) {

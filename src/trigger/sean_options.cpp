@@ -19,6 +19,11 @@ const EnumNames<SeanEpsilonDecay>& SeanEpsilonDecayNames() {
                                                 {SeanEpsilonDecay::kMultiplicative, "multiplicative"}};
   return n;
 }
+const EnumNames<SeanEpsilonClock>& SeanEpsilonClockNames() {
+  static const EnumNames<SeanEpsilonClock> n = {{SeanEpsilonClock::kDecision, "decision"},
+                                                {SeanEpsilonClock::kTrainingStep, "training_step"}};
+  return n;
+}
 const EnumNames<SeanIdleDecay>& SeanIdleDecayNames() {
   static const EnumNames<SeanIdleDecay> n = {{SeanIdleDecay::kOnce, "once"}, {SeanIdleDecay::kPerTick, "per_tick"}};
   return n;

@@ -119,6 +119,7 @@ void BM_SeanPolicyTick(benchmark::State& st) {
   const Ticks ticks = MakeTicks(w, h, st.range(2), st.range(4) != 0, 64);
   SeanOptions so;
   so.network = NetOptions(st);
+  if (st.range(5) > 0) so.learning.train_every_ticks = static_cast<int>(st.range(5));
   SeanPolicy policy(so, SeanScope::kBoth, FixedRateOptions{}, PolicyContext{w, h, 1});
   int64_t tick = 0;
   auto run_tick = [&]() {
@@ -158,11 +159,22 @@ void Args(benchmark::internal::Benchmark* b) {
   b->Unit(benchmark::kMillisecond);
 }
 
+// Policy ticks: the sizes with the defaults (train 0 = learning.train_every_ticks
+// default), then the twins' left-event rates per 10 ms tick (rpg_desk ~6000, mvsec ~5000,
+// dsec ~20000, edges) against cell_px and train_every_ticks, to choose the defaults
+// (results/sean/README.md).
 void PolicyArgs(benchmark::internal::Benchmark* b) {
-  b->ArgNames({"w", "h", "events", "cell_px", "edges"});
+  b->ArgNames({"w", "h", "events", "cell_px", "edges", "train"});
   for (int edges : {0, 1}) {
-    b->Args({346, 260, 1000, 0, edges});
-    b->Args({640, 480, 10000, 0, edges});
+    b->Args({346, 260, 1000, 0, edges, 0});
+    b->Args({640, 480, 10000, 0, edges, 0});
+  }
+  for (int cell : {8, 16}) {
+    for (int train : {1, 5, 10}) {
+      b->Args({240, 180, 6000, cell, 1, train});
+      b->Args({346, 260, 5000, cell, 1, train});
+      b->Args({640, 480, 20000, cell, 1, train});
+    }
   }
   b->Unit(benchmark::kMillisecond);
 }

@@ -121,6 +121,7 @@ TEST(SeanSchedule, EpsilonLinearAndMultiplicative) {
 TEST(SeanSchedule, AgentEpsilonDecaysPerTrainingStep) {
   SeanNetworkOptions no;
   SeanLearnOptions lo;
+  lo.train_every_ticks = 1;  // the paper's schedule: one training step per decision
   SeanAgent agent(no, lo, 64, 48, 1);
   ToyRateStream stream(5, 64, 48, 80, 20);
   EventArray ev;
@@ -141,7 +142,18 @@ TEST(SeanSchedule, AgentEpsilonDecaysPerTrainingStep) {
     const auto d = sparse.Decide(sparse.MakeState(std::make_shared<SeanCounts>(sparse.network().Count(ev, 0, ev.size(), t, 10))));
     EXPECT_EQ(sparse.training_steps(), k / 3);
     EXPECT_EQ(std::isnan(sparse.last_loss()), k == 0 || k % 3 != 0);
+    // default clock: decisions, so exploration lasts as long in time as with training every tick
+    EXPECT_NEAR(d.epsilon, 0.8 - 0.001 * k, 1e-12);
     sparse.Reward(1.0, d.on);
+  }
+  lo.epsilon_clock = SeanEpsilonClock::kTrainingStep;
+  SeanAgent per_step(no, lo, 64, 48, 1);
+  for (int k = 0; k < 12; ++k) {
+    stream.Next(&ev, &t);
+    const auto d =
+        per_step.Decide(per_step.MakeState(std::make_shared<SeanCounts>(per_step.network().Count(ev, 0, ev.size(), t, 10))));
+    EXPECT_NEAR(d.epsilon, 0.8 - 0.001 * (k / 3), 1e-12);
+    per_step.Reward(1.0, d.on);
   }
 }
 
@@ -341,6 +353,7 @@ TEST(SeanAgent, TargetNetworkSyncsEveryKSteps) {
   SeanLearnOptions lo;
   lo.discount = 0.5;
   lo.target_sync_steps = 3;
+  lo.train_every_ticks = 1;
   auto agent = FilledAgent(no, lo, 6, 2);  // 6 training steps so far (two syncs)
   ASSERT_EQ(agent->training_steps(), 6);
   ASSERT_NE(agent->target(), nullptr);

@@ -55,6 +55,7 @@ TriggerOptions SeanTriggerOptions(SeanScope scope) {
   o.policy = PolicyKind::kSean;
   o.sean_scope = scope;
   o.sean.network.cell_px = 4;
+  o.sean.learning.train_every_ticks = 1;  // training at every decision (the paper's rate)
   return o;
 }
 

@@ -14,7 +14,8 @@
 ///   y  = r' + discount max_a' Q_target(s', a')            (y = r' with discount 0)
 ///   L  = (1/B) sum_b l(Q(s_b, a_b) - y_b),  l = Huber(delta) or squared error
 ///   theta <- theta - lr clip(grad L)                      (global L2 norm clip)
-/// epsilon_k (k = training steps so far) follows SeanLearnOptions; the target network is copied
+/// epsilon_k (k = decisions before this one, or training steps so far: learning.epsilon_clock)
+/// follows SeanLearnOptions; the target network is copied
 /// from the online one every target_sync_steps training steps (only rows that changed are copied).
 /// Everything is deterministic given the seed (util/rng.hpp Rng).
 
@@ -95,7 +96,12 @@ class SeanAgent {
   int64_t training_steps() const { return train_steps_; }
   /// Q value of a zero reward (q_zero, or M/2 for the paper head and 0 for the dense head if < 0).
   double QZero() const;
-  double epsilon() const { return SeanEpsilon(learn_, train_steps_); }
+  /// Exploration rate of the next decision: k = decisions so far or training steps so far
+  /// (learning.epsilon_clock).
+  double epsilon() const {
+    return SeanEpsilon(learn_, learn_.epsilon_clock == SeanEpsilonClock::kDecision ? decisions_ : train_steps_);
+  }
+  int64_t decisions() const { return decisions_; }
   /// Loss of the training step run by the last Decide (NaN if it did not train).
   double last_loss() const { return last_loss_; }
   /// Analytic OPs (sean_cost.hpp) of the last Decide's forward pass and training step.

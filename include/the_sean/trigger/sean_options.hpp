@@ -29,6 +29,14 @@ const EnumNames<SeanLoss>& SeanLossNames();  // huber|mse
 enum class SeanEpsilonDecay { kLinear, kMultiplicative };
 const EnumNames<SeanEpsilonDecay>& SeanEpsilonDecayNames();  // linear|multiplicative
 
+/// What k counts in the epsilon schedule: decision (every decision of the agent before the current
+/// one) or training_step (SGD steps so far). The paper trains at every 10 ms decision, so its
+/// "0.001 over every training time-step" is both; with train_every_ticks > 1 (the cost knob) the
+/// decision clock keeps the paper's exploration length in time (0.8 -> 0.01 in 790 decisions,
+/// 7.9 s of events), the training_step clock would stretch it train_every_ticks times.
+enum class SeanEpsilonClock { kDecision, kTrainingStep };
+const EnumNames<SeanEpsilonClock>& SeanEpsilonClockNames();  // decision|training_step
+
 /// How gamma^map / gamma^track discount the last valid result in the OFF rewards:
 /// once (paper as written: gamma N(t_last)) or per_tick (gamma^k N(t_last), k = ticks since t_last).
 enum class SeanIdleDecay { kOnce, kPerTick };
@@ -41,7 +49,11 @@ struct SeanNetworkOptions {
   /// 16 above (the paper's replay split), i.e. 44x33 = 1452 and 40x30 = 1200 neurons for MVSEC and
   /// DSEC. Chosen by measurement (sean_network.hpp): per pixel learns the toy rate problem no
   /// better than chance in 1000 steps and costs ~10x more per training step.
-  int cell_px = 0;
+  /// Default 16 at every resolution: with train_every_ticks 5 it keeps SEAN (both agents) at
+  /// 0.17 / 0.26 / 0.53 ms CPU per tick at 240x180 / 346x260 / 640x480 on twin-like edge events
+  /// (bench_trigger BM_SeanPolicyTick; cell 8: 0.58 / 1.09 / 2.23 ms), i.e. <= ~2 % of the
+  /// pipeline (results/sean/README.md).
+  int cell_px = 16;
   bool split_polarity = false;  ///< one LIF neuron per cell and polarity (default: polarity merged, as ESVO's TS)
   /// Input current per event: E^i_t = input_gain * (events of cell i in step t) [V/event]. 2.0 =
   /// tau (V_th - V_r): a single event fires a resting neuron (per-pixel semantics of the paper).
@@ -90,7 +102,11 @@ struct SeanLearnOptions {
   int learn_start = 1;            ///< train once the buffer holds this many transitions (1 = no warm-up)
   /// Train at every k-th decision (1 = every decision tick, the paper's online learning). The
   /// knob for the run-time budget: a training step costs ~20x a decision (bench_trigger).
-  int train_every_ticks = 1;
+  /// Default 5 by measurement (results/sean/README.md): training every tick costs 0.57 ms CPU per
+  /// tick at 240x180 with cell_px 16 (3.4x the 0.17 ms of every 5th tick, ~5 % of the pipeline).
+  /// Deviation: the paper trains at every decision. epsilon_clock keeps the exploration schedule
+  /// per decision.
+  int train_every_ticks = 5;
   double learning_rate = 0.2;     ///< plain SGD step (paper: 0.2)
   /// Clip the batch gradient to this global L2 norm (0 = off). A guard for lr 0.2 when LI voltages
   /// grow large; with the Huber loss it never engaged on the toy problem (results identical to 0).
@@ -108,6 +124,7 @@ struct SeanLearnOptions {
   double epsilon_decay = 0.001;   ///< per training step (paper: 0.001)
   SeanEpsilonDecay epsilon_schedule = SeanEpsilonDecay::kLinear;  ///< linear|multiplicative
   double epsilon_min = 0.01;      ///< floor (keeps 1 % exploration so a mis-ranked action is retried)
+  SeanEpsilonClock epsilon_clock = SeanEpsilonClock::kDecision;  ///< decision|training_step
   /// Rewards enter Q-learning as r' = (1 - discount) q_zero + reward_scale r. Policy-invariant
   /// affine map that puts targets where the paper head (a sum of M logistics, range (0, M)) can
   /// represent them and learns fastest: q_zero = M/2 is its output at zero weights. reward_scale
@@ -131,6 +148,7 @@ struct SeanLearnOptions {
     v("epsilon_decay", epsilon_decay);
     v.Enum("epsilon_schedule", epsilon_schedule, SeanEpsilonDecayNames());
     v("epsilon_min", epsilon_min);
+    v.Enum("epsilon_clock", epsilon_clock, SeanEpsilonClockNames());
     v("reward_scale", reward_scale);
     v("q_zero", q_zero);
   }
