@@ -125,6 +125,7 @@ CommandFn AddRunCommand(CLI::App& app) {
       if (!gt_span.empty()) WriteTum(JoinPath(a->out, "groundtruth.txt"), gt_span);
     }
     WriteFileAtomic(JoinPath(a->out, "timing.csv"), summary.timer.ToCsv());
+    WriteFileAtomic(JoinPath(a->out, "ops.csv"), OpsCsv(summary));
     WriteFileAtomic(JoinPath(a->out, "metrics.csv"), MetricsCsvHeader() + "\n" + MetricsCsvRow(m) + "\n");
 
     std::printf("%s on %s: %.2f s of events in %.2f s wall (RTF %.2f), peak RSS %.0f MB\n", m.method.c_str(),

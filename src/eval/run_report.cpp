@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <vector>
 
 #include "the_sean/util/error.hpp"
 #include "the_sean/util/fs.hpp"
@@ -56,6 +57,38 @@ std::string MetricsCsvRow(const RunMetrics& m) {
                      Num(m.ape_std_cm, 3), Num(m.ttr_pct, 2), Num(m.mtr_pct, 2), m.decisions, m.tracks, m.maps,
                      m.reinits, m.events, Num(m.duration_s, 3), Num(m.wall_s, 3), Num(m.rtf, 3),
                      Num(m.peak_rss_mb, 1));
+}
+
+std::string OpsCsv(const RunSummary& s) {
+  struct Row {
+    const char* module;
+    const ModuleOps* ops;
+    std::vector<const char*> stages;
+  };
+  const std::vector<Row> rows = {{"ts", &s.ops.ts, {"ts_render"}},
+                                 {"aa", &s.ops.aa, {"aa_render"}},
+                                 {"tracking", &s.ops.tracking, {"tracking"}},
+                                 {"mapping", &s.ops.mapping, {"mapping", "initialization"}},
+                                 {"sean_forward", &s.ops.sean_forward, {"trigger_decide"}},
+                                 {"sean_backprop", &s.ops.sean_backprop, {"trigger_observe"}}};
+  double per_call_sum = 0.0, time_sum = 0.0;
+  std::vector<double> time_ms;
+  for (const Row& r : rows) {
+    if (r.ops->calls > 0) per_call_sum += r.ops->ops / static_cast<double>(r.ops->calls);
+    double t = 0.0;
+    for (const char* st : r.stages) t += s.timer.TotalMs(st);
+    time_ms.push_back(t);
+    time_sum += t;
+  }
+  std::string out = "module,calls,ops_total,ops_per_call,ops_share_pct,time_ms,time_share_pct\n";
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const ModuleOps& m = *rows[i].ops;
+    const double per_call = m.calls > 0 ? m.ops / static_cast<double>(m.calls) : 0.0;
+    out += fmt::format("{},{},{:.0f},{:.0f},{},{},{}\n", rows[i].module, m.calls, m.ops, per_call,
+                       Num(per_call_sum > 0 ? 100.0 * per_call / per_call_sum : 0.0, 2), Num(time_ms[i], 3),
+                       Num(time_sum > 0 ? 100.0 * time_ms[i] / time_sum : 0.0, 2));
+  }
+  return out;
 }
 
 DecisionsCsvWriter::DecisionsCsvWriter(const std::string& path) : path_(path) {

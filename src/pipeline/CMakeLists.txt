@@ -8,5 +8,5 @@ add_custom_command(
   DEPENDS ${TSB_CONFIG_FILES} ${CMAKE_SOURCE_DIR}/scripts/embed_configs.cmake
   COMMENT "Embedding configs/*.yaml")
 tsb_add_layer(pipeline
-  SRCS estimator.cpp presets.cpp run_options.cpp runner.cpp ${TSB_EMBEDDED_CONFIGS}
+  SRCS estimator.cpp ops_count.cpp presets.cpp run_options.cpp runner.cpp ${TSB_EMBEDDED_CONFIGS}
   DEPS tsb::trigger)

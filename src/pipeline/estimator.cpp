@@ -43,6 +43,8 @@ const TimeSurfaceFrame& Estimator::LeftFrame(int64_t t_ns) {
   if (frame_t_ns_ != t_ns) {
     ScopedStage s(timer_, "ts_render");
     ts_builder_.BuildLeft(sae_left_, t_ns, &frame_);
+    ops_.ts.Add(TimeSurfaceOps(options_.time_surface, sae_left_.width(), sae_left_.height(), left_maps_.rect_width,
+                               left_maps_.rect_height, false));
     frame_t_ns_ = t_ns;
     frame_has_right_ = false;
   }
@@ -53,6 +55,8 @@ const TimeSurfaceFrame& Estimator::StereoFrame(int64_t t_ns) {
   if (frame_t_ns_ != t_ns || !frame_has_right_) {
     ScopedStage s(timer_, "ts_render");
     ts_builder_.Build(sae_left_, sae_right_, t_ns, &frame_);
+    ops_.ts.Add(TimeSurfaceOps(options_.time_surface, sae_left_.width(), sae_left_.height(), left_maps_.rect_width,
+                               left_maps_.rect_height, true));
     frame_t_ns_ = t_ns;
     frame_has_right_ = true;
   }
@@ -86,6 +90,8 @@ MappingInput Estimator::MakeMappingInput(int64_t t_ns, const SE3& T_world_obs) {
     const std::size_t b = left_buffer_.LowerBound(t_ns - tick_ns);
     const std::size_t e = left_buffer_.LowerBound(t_ns);
     aa_->Render(left_buffer_, b, e, t_ns, &aa_frame_);
+    ops_.aa.Add(AdaptiveAccumulationOps(static_cast<int64_t>(e - b), aa_frame_.accumulated, left_maps_.rect_width,
+                                        left_maps_.rect_height));
     in.aa = &aa_frame_;
   }
   if (initialized_) {
@@ -102,8 +108,13 @@ TrackingResult Estimator::RunTracking(int64_t t_ns) {
     const double s = static_cast<double>(t_ns - t_cur_ns_) / static_cast<double>(velocity_dt_ns_);
     T_init = T_world_cur_ * ExpSE3(s * LogSE3(velocity_));
   }
-  ScopedStage st(timer_, "tracking");
-  return tracker_->Track(f.tracking, t_ns, T_init);
+  TrackingResult r;
+  {
+    ScopedStage st(timer_, "tracking");
+    r = tracker_->Track(f.tracking, t_ns, T_init);
+  }
+  ops_.tracking.Add(TrackingOps(options_.tracking, r));
+  return r;
 }
 
 void Estimator::Lose(int64_t t_ns, EstimatorTick* tick) {
@@ -127,6 +138,8 @@ EstimatorTick Estimator::Tick(int64_t t_ns, bool map, bool track) {
         ScopedStage s(timer_, "initialization");
         tick.mapping = mapper_->Initialize(in);
       }
+      ops_.mapping.Add(MappingOps(options_.mapping, tick.mapping, true, left_maps_.rect_width, left_maps_.rect_height,
+                                  rig_.FocalBaseline()));
       tick.outcome.n_sgm = tick.mapping.n_sgm;
       tick.outcome.init_success = tick.mapping.success;
       const ReferenceMap* ref = mapper_->reference();
@@ -148,6 +161,10 @@ EstimatorTick Estimator::Tick(int64_t t_ns, bool map, bool track) {
   }
 
   const bool need_track = track || (map && options_.scheduler.map_without_track == MapPose::kTrack);
+  // A tick that tracks and maps renders the stereo pair once: tracking uses its left TS (the same
+  // image BuildLeft gives), instead of a left render for tracking and a second left + right render
+  // for mapping.
+  if (need_track && map) StereoFrame(t_ns);
   if (need_track) {
     tick.forced_track = !track;
     tick.outcome.tracked = true;
@@ -174,6 +191,8 @@ EstimatorTick Estimator::Tick(int64_t t_ns, bool map, bool track) {
       ScopedStage s(timer_, "mapping");
       tick.mapping = mapper_->Step(in);
     }
+    ops_.mapping.Add(MappingOps(options_.mapping, tick.mapping, false, left_maps_.rect_width, left_maps_.rect_height,
+                                rig_.FocalBaseline()));
     tick.outcome.n_bm = tick.mapping.n_bm_valid;
     if (tick.mapping.published && mapper_->reference() != nullptr) {
       const ReferenceMap& ref = *mapper_->reference();

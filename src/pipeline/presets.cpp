@@ -100,7 +100,8 @@ ResolvedConfig ResolveRunOptions(const std::string& method, const std::string& f
   r.sources.push_back("configs/" + method_file);
   if (!family.empty()) {
     const std::string variant = EnumToString(r.options.mapping.method, MappingMethodNames());
-    for (const std::string& f : {"mapping/" + variant + "_" + family + ".yaml", "datasets/" + family + ".yaml"}) {
+    for (const std::string& f : {"mapping/" + variant + "_" + family + ".yaml", "datasets/" + family + ".yaml",
+                                 "datasets/" + family + "_" + variant + ".yaml"}) {
       const std::string text = PresetText(f);
       if (text.empty()) continue;
       ApplyText(text, "configs/" + f, &r.options);

@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include "the_sean/trigger/policies.hpp"
+#include "the_sean/trigger/sean_policy.hpp"
 #include "the_sean/util/error.hpp"
 #include "the_sean/util/log.hpp"
 #include "the_sean/util/thread_pool.hpp"
@@ -105,6 +106,14 @@ RunSummary RunPipeline(const Sequence& seq, const RunOptions& options, const Run
   summary.wall_s = (WallNs() - wall0) * 1e-9;
   summary.reinits = estimator.reinitializations();
   summary.trajectory_rect = estimator.trajectory();
+  summary.ops = estimator.ops();
+  if (const auto* sean = dynamic_cast<const SeanPolicy*>(policy.get()); sean != nullptr) {
+    const SeanCostTotals& c = sean->cost();
+    summary.ops.sean_forward.calls = c.decisions;
+    summary.ops.sean_forward.ops = c.forward_ops;
+    summary.ops.sean_backprop.calls = c.train_steps;
+    summary.ops.sean_backprop.ops = c.train_ops;
+  }
   // T_world_left = T_world_rectleft * T_rectleft_left.
   summary.trajectory_left = summary.trajectory_rect.RightMultiplied(seq.rig.T_left_rectleft().inverse());
   if (control.progress) {

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "testing/test_utils.hpp"
 #include "the_sean/util/error.hpp"
 #include "the_sean/util/fs.hpp"
@@ -80,6 +82,30 @@ TEST(Presets, ResolvedConfigRoundTrips) {
   RunOptions back;
   LoadOptions(YAML::Load(OptionsToYaml(o)), &back);
   EXPECT_EQ(OptionsToYaml(back), OptionsToYaml(o));
+}
+
+TEST(Presets, DatasetConfigsApplyPerFamilyAndEstimator) {
+  // configs/datasets/<family>.yaml: SEAN replay 100 up to 346x260, 10 at 640x480 (sean.md).
+  for (const std::string family : {"rpg", "mvsec", "dsec"}) {
+    SCOPED_TRACE(family);
+    const ResolvedConfig c = ResolveRunOptions("ts-the-sean", family, {}, {});
+    EXPECT_EQ(c.options.trigger.sean.learning.replay_capacity, family == "dsec" ? 10 : 100);
+    EXPECT_NE(std::find(c.sources.begin(), c.sources.end(), "configs/datasets/" + family + ".yaml"), c.sources.end());
+    EXPECT_EQ(c.options.tracking.huber_threshold, 50.0);
+    EXPECT_EQ(c.options.tracking.batch_size, 300);
+  }
+  // ESVO tracking: 2000 points, 10 iterations everywhere; ESVO2 rpg 20 iterations, upenn 4000 points.
+  EXPECT_EQ(ResolveRunOptions("esvo", "rpg", {}, {}).options.tracking.max_iterations, 10);
+  EXPECT_EQ(ResolveRunOptions("esvo2", "rpg", {}, {}).options.tracking.max_iterations, 20);
+  EXPECT_EQ(ResolveRunOptions("esvo", "mvsec", {}, {}).options.tracking.max_registration_points, 2000);
+  EXPECT_EQ(ResolveRunOptions("esvo2", "mvsec", {}, {}).options.tracking.max_registration_points, 4000);
+  EXPECT_EQ(ResolveRunOptions("aa-the-sean", "mvsec", {}, {}).options.tracking.max_registration_points, 4000);
+  EXPECT_EQ(ResolveRunOptions("esvo2", "dsec", {}, {}).options.tracking.max_iterations, 10);
+  // Event-count thresholds differ per dataset; --set still wins.
+  const RunOptions ec = ResolveRunOptions("ts-event-count", "dsec", {}, {"trigger.event_count.track_events=5"}).options;
+  EXPECT_EQ(ec.trigger.event_count.track_events, 5);
+  EXPECT_GT(ResolveRunOptions("ts-event-count", "dsec", {}, {}).options.trigger.event_count.track_events,
+            ResolveRunOptions("ts-event-count", "mvsec", {}, {}).options.trigger.event_count.track_events);
 }
 
 TEST(SequenceConfigs, AllTwelvePaperSequencesLoad) {

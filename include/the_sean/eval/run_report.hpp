@@ -33,6 +33,14 @@ struct RunMetrics {
 RunMetrics ComputeRunMetrics(const std::string& sequence, const std::string& method, const RunSummary& summary,
                              const std::optional<Trajectory>& gt, const ApeOptions& ape);
 
+/// ops.csv (paper Table IV): one row per module ts, aa, tracking, mapping, sean_forward,
+/// sean_backprop with columns module,calls,ops_total,ops_per_call,ops_share_pct,time_ms,
+/// time_share_pct. ops_share_pct = share of the per-call sum (as the paper's "Proportion");
+/// time_ms = wall time of the module's top-level stages in timing.csv (ts_render, aa_render,
+/// tracking, mapping + initialization, trigger_decide, trigger_observe) and time_share_pct its
+/// share of their sum. OP definitions: pipeline/ops_count.hpp and trigger/sean_cost.hpp.
+std::string OpsCsv(const RunSummary& summary);
+
 std::string MetricsCsvHeader();
 std::string MetricsCsvRow(const RunMetrics& m);
 

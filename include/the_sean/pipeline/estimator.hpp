@@ -20,6 +20,7 @@
 #include "the_sean/geometry/stereo_rig.hpp"
 #include "the_sean/geometry/trajectory.hpp"
 #include "the_sean/mapping/mapper.hpp"
+#include "the_sean/pipeline/ops_count.hpp"
 #include "the_sean/pipeline/run_options.hpp"
 #include "the_sean/representation/adaptive_accumulation.hpp"
 #include "the_sean/representation/time_surface.hpp"
@@ -57,6 +58,8 @@ class Estimator {
   const Trajectory& trajectory() const { return trajectory_; }
   const EventArray& left_buffer() const { return left_buffer_; }
   int reinitializations() const { return reinits_; }
+  /// Operation counts of the TS, AA, tracking and mapping calls so far (ops_count.hpp).
+  const OpsLedger& ops() const { return ops_; }
 
  private:
   const TimeSurfaceFrame& LeftFrame(int64_t t_ns);
@@ -91,6 +94,7 @@ class Estimator {
   int64_t velocity_dt_ns_ = 0;
   Trajectory trajectory_;
   int reinits_ = 0;
+  OpsLedger ops_;
 };
 
 }  // namespace the_sean

@@ -6,8 +6,9 @@
 ///   1. in-class defaults;
 ///   2. configs/methods/<method>.yaml (esvo, esvo2, ts-the-sean, aa-the-sean, ts-event-count,
 ///      aa-event-count);
-///   3. the dataset family's parameters: configs/mapping/<esvo|esvo2>_<rpg|mvsec|dsec>.yaml and
-///      configs/datasets/<rpg|mvsec|dsec>.yaml;
+///   3. the dataset family's parameters: configs/mapping/<esvo|esvo2>_<rpg|mvsec|dsec>.yaml,
+///      configs/datasets/<rpg|mvsec|dsec>.yaml (tracking, event-count, SEAN replay) and, if present,
+///      configs/datasets/<family>_<esvo|esvo2>.yaml (what that estimator's own config changes);
 ///   4. user config files (--config, in order);
 ///   5. single key overrides "a.b.c=value" (--set, in order).
 /// configs/ is embedded in the binary at build time; a directory given in TSB_CONFIG_DIR is

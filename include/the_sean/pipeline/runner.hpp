@@ -55,6 +55,9 @@ struct RunSummary {
   double wall_s = 0.0;
   StageTimer timer;
   std::string policy;
+  /// OPs per module (ops_count.hpp): the estimator's, plus SEAN's forward/backprop from
+  /// SeanPolicy::cost() when the policy is SEAN (zero calls otherwise).
+  OpsLedger ops;
 };
 
 /// Runs the pipeline over [t_start, t_end] of `seq`. Throws on data errors.

@@ -1,0 +1,124 @@
+#!/usr/bin/env bash
+# End-to-end tests of `the_sean_bench run` on a small simulated twin (ctest, tests/pipeline).
+#   run_cli_test.sh BIN SCRATCH twin         simulate the twin (fixture set-up)
+#   run_cli_test.sh BIN SCRATCH determinism  esvo with --threads 1 and --threads 2: byte-identical
+#                                            trajectory.txt, decisions.csv and ops.csv OP columns,
+#                                            metrics.csv equal except wall_s, rtf, peak_rss_mb
+#   run_cli_test.sh BIN SCRATCH accuracy     the --threads 1 run: files well formed, APE and TTR
+#                                            within the bounds below
+# The twin: 1 s of the demo preset (rpg_box, 240x180), clean sensor, contrast 0.4 instead of 0.2
+# (half the events, to keep the test short). Bounds (loose but meaningful, not tuned to the
+# result): after the SGM initialisation ESVO must track the whole second without loss
+# (reinits 0, TTR > 80 %), with APE RMS < 10 cm, i.e. below the paper's ESVO box value (6.1 cm on
+# the real 15 s sequence) plus margin; a diverged or frozen tracker drifts by decimetres within
+# 1 s at the twin's ~0.5-1 m/s. MTR = maps / decisions must be 20 % +- 2 (every 5th tick).
+set -euo pipefail
+BIN=$1
+SCRATCH=$2
+MODE=$3
+TWIN=$SCRATCH/twin
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+case $MODE in
+  twin)
+    rm -rf "$SCRATCH"
+    mkdir -p "$SCRATCH"
+    printf 'events:\n  contrast_pos: 0.4\n  contrast_neg: 0.4\n' > "$SCRATCH/twin_overrides.yaml"
+    "$BIN" simulate --preset demo --duration 1.0 --clean --threads 2 --config "$SCRATCH/twin_overrides.yaml" \
+      --out "$TWIN" > "$SCRATCH/simulate.log" 2>&1 || { cat "$SCRATCH/simulate.log" >&2; fail "simulate"; }
+    [[ -f $TWIN/twin.yaml && -f $TWIN/groundtruth.txt ]] || fail "twin files missing"
+    ;;
+  determinism)
+    [[ -f $TWIN/twin.yaml ]] || fail "no twin (fixture pipeline_twin did not run)"
+    for th in 1 2; do
+      "$BIN" run "$TWIN" --method esvo --seed 7 --threads $th --quiet --out "$SCRATCH/det_t$th" \
+        > "$SCRATCH/det_t$th.log" 2>&1 || { cat "$SCRATCH/det_t$th.log" >&2; fail "run --threads $th"; }
+    done
+    cmp "$SCRATCH/det_t1/trajectory.txt" "$SCRATCH/det_t2/trajectory.txt" || fail "trajectory.txt differs"
+    cmp "$SCRATCH/det_t1/decisions.csv" "$SCRATCH/det_t2/decisions.csv" || fail "decisions.csv differs"
+    # metrics.csv: all columns but wall_s (13), rtf (14), peak_rss_mb (15).
+    m1=$(cut -d, -f1-12 "$SCRATCH/det_t1/metrics.csv")
+    m2=$(cut -d, -f1-12 "$SCRATCH/det_t2/metrics.csv")
+    [[ "$m1" == "$m2" ]] || fail "metrics.csv differs: $m1 vs $m2"
+    # ops.csv: module, calls, ops_total, ops_per_call, ops_share_pct (time columns differ).
+    o1=$(cut -d, -f1-5 "$SCRATCH/det_t1/ops.csv")
+    o2=$(cut -d, -f1-5 "$SCRATCH/det_t2/ops.csv")
+    [[ "$o1" == "$o2" ]] || fail "ops.csv OP columns differ"
+    [[ $(wc -l < "$SCRATCH/det_t1/trajectory.txt") -gt 50 ]] || fail "trajectory too short"
+    ;;
+  accuracy)
+    R=$SCRATCH/det_t1
+    [[ -f $R/metrics.csv ]] || fail "no run (determinism test did not run)"
+    for f in config.yaml decisions.csv trajectory.txt groundtruth.txt timing.csv metrics.csv ops.csv; do
+      [[ -s $R/$f ]] || fail "$f missing or empty"
+    done
+    /usr/bin/python3 - "$R" <<'EOF'
+import csv, math, os, sys
+r = sys.argv[1]
+def fail(msg):
+    print("FAIL: " + msg, file=sys.stderr)
+    sys.exit(1)
+rows = list(csv.DictReader(open(os.path.join(r, "metrics.csv"))))
+if len(rows) != 1:
+    fail("metrics.csv: %d rows" % len(rows))
+m = rows[0]
+want = "sequence,method,ape_rms_cm,ape_std_cm,ttr_pct,mtr_pct,decisions,tracks,maps,reinits,events,duration_s,wall_s,rtf,peak_rss_mb"
+if open(os.path.join(r, "metrics.csv")).readline().strip() != want:
+    fail("metrics.csv header")
+f = {k: float(v) for k, v in m.items() if k not in ("sequence", "method")}
+print("metrics: " + ", ".join("%s=%s" % kv for kv in m.items()))
+dec, tracks, maps = int(f["decisions"]), int(f["tracks"]), int(f["maps"])
+if not 95 <= dec <= 100:
+    fail("decisions %d for a 1 s twin at 10 ms ticks" % dec)
+if abs(f["ttr_pct"] - 100.0 * tracks / dec) > 0.01 or abs(f["mtr_pct"] - 100.0 * maps / dec) > 0.01:
+    fail("TTR/MTR are not 100 tracks / decisions, 100 maps / decisions")
+if f["reinits"] != 0:
+    fail("tracking lost %d times" % f["reinits"])
+if not f["ttr_pct"] > 80.0:
+    fail("TTR %.1f %% <= 80 %%" % f["ttr_pct"])
+if not abs(f["mtr_pct"] - 20.0) <= 2.0:
+    fail("MTR %.1f %% not 20 +- 2 %%" % f["mtr_pct"])
+if not (math.isfinite(f["ape_rms_cm"]) and f["ape_rms_cm"] < 10.0):
+    fail("APE RMS %.2f cm >= 10 cm" % f["ape_rms_cm"])
+# trajectory.txt: TUM, one pose per tracking (+ the initialisation pose), increasing stamps.
+traj = [l.split() for l in open(os.path.join(r, "trajectory.txt")) if l.strip() and not l.startswith("#")]
+if any(len(t) != 8 for t in traj):
+    fail("trajectory.txt: not 8 columns")
+ts = [float(t[0]) for t in traj]
+if any(b <= a for a, b in zip(ts, ts[1:])):
+    fail("trajectory.txt: stamps not increasing")
+if len(traj) != tracks + 1:
+    fail("trajectory.txt: %d poses, expected tracks + 1 = %d" % (len(traj), tracks + 1))
+for t in traj:
+    q = [float(x) for x in t[4:8]]
+    if abs(math.sqrt(sum(x * x for x in q)) - 1.0) > 1e-4:
+        fail("trajectory.txt: quaternion not unit")
+# decisions.csv: one row per tick, counts consistent with metrics.
+d = list(csv.DictReader(open(os.path.join(r, "decisions.csv"))))
+if len(d) != dec:
+    fail("decisions.csv: %d rows, %d decisions" % (len(d), dec))
+if sum(int(x["tracked"]) for x in d) != tracks or sum(int(x["mapped"]) for x in d) != maps:
+    fail("decisions.csv tracked/mapped sums differ from metrics")
+# ops.csv: the six Table IV modules; calls match what ran; OPs positive where calls happened.
+ops = {o["module"]: o for o in csv.DictReader(open(os.path.join(r, "ops.csv")))}
+if list(ops) != ["ts", "aa", "tracking", "mapping", "sean_forward", "sean_backprop"]:
+    fail("ops.csv modules %s" % list(ops))
+if int(ops["tracking"]["calls"]) != tracks or int(ops["mapping"]["calls"]) != maps:
+    fail("ops.csv calls (tracking %s, mapping %s) differ from tracks %d, maps %d" %
+         (ops["tracking"]["calls"], ops["mapping"]["calls"], tracks, maps))
+if int(ops["aa"]["calls"]) != 0 or int(ops["sean_forward"]["calls"]) != 0:
+    fail("esvo has no AA and no SEAN, ops.csv says otherwise")
+for k in ("ts", "tracking", "mapping"):
+    o = ops[k]
+    if not (float(o["ops_total"]) > 0 and abs(float(o["ops_per_call"]) * int(o["calls"]) - float(o["ops_total"])) <=
+            1e-6 * float(o["ops_total"]) + int(o["calls"])):
+        fail("ops.csv %s: ops_total %s, per call %s, calls %s" % (k, o["ops_total"], o["ops_per_call"], o["calls"]))
+share = sum(float(o["ops_share_pct"]) for o in ops.values())
+tshare = sum(float(o["time_share_pct"]) for o in ops.values())
+if abs(share - 100) > 0.1 or abs(tshare - 100) > 0.1:
+    fail("ops.csv shares sum to %.2f / %.2f %%" % (share, tshare))
+print("ok")
+EOF
+    ;;
+  *) fail "unknown mode $MODE" ;;
+esac
