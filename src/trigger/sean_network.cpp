@@ -93,6 +93,11 @@ SeanInputLayout::SeanInputLayout(const SeanNetworkOptions& options, int width, i
   channels_ = options.split_polarity ? 2 : 1;
   step_ns_ = static_cast<int64_t>(options.step_us) * 1000;
   slot_.assign(static_cast<std::size_t>(num_neurons()), -1);
+  // Lookup tables instead of two integer divisions per event (Count is the hot loop).
+  cell_of_x_.resize(static_cast<std::size_t>(width));
+  for (int x = 0; x < width; ++x) cell_of_x_[x] = x / cell_px_;
+  row_of_y_.resize(static_cast<std::size_t>(height));
+  for (int y = 0; y < height; ++y) row_of_y_[y] = (y / cell_px_) * cells_x_;
 }
 
 int32_t SeanInputLayout::NeuronOf(int x, int y, int polarity) const {
@@ -157,11 +162,16 @@ SeanCounts SeanInputLayout::Count(const EventArray& events, std::size_t begin, s
   c.steps = steps;
   c.n_events = static_cast<int64_t>(end - begin);
   // Pass 1: active neurons in order of first event, dense local counts [active x T].
+  // Step of an event: k = ceil((t - t0) / step) - 1 clamped to [0, T-1]. Events are usually
+  // time-ordered, so k is tracked incrementally against the step's end (t0 + (k+1) step]; an event
+  // before the current step (unordered input) falls back to the division. Same k either way.
+  int64_t k_cur = 0, k_end = t0 + step_ns;  // step k_cur covers (k_end - step, k_end]
   for (std::size_t e = begin; e < end; ++e) {
     const int x = events.x[e], y = events.y[e];
-    TSB_ENSURE(x < width_ && y < height_, DataError, "SEAN: event {} at ({}, {}) outside the {}x{} sensor", e, x, y,
-               width_, height_);
-    const int32_t n = NeuronOf(x, y, events.p[e]);
+    TSB_ENSURE(x < width_ && y < height_, DataError,
+               "SEAN: event {} at ({}, {}) outside the {}x{} sensor", e, x, y, width_, height_);
+    const int32_t cell = row_of_y_[y] + cell_of_x_[x];
+    const int32_t n = channels_ == 2 ? cell * 2 + (events.p[e] ? 1 : 0) : cell;
     int32_t& s = slot_[n];
     if (s < 0) {
       s = static_cast<int32_t>(c.neuron.size());
@@ -169,9 +179,21 @@ SeanCounts SeanInputLayout::Count(const EventArray& events, std::size_t begin, s
       const std::size_t need = c.neuron.size() * static_cast<std::size_t>(steps);
       if (local_.size() < need) local_.resize(std::max(need, 2 * local_.size()), 0.0f);
     }
-    const int64_t d = events.t_ns[e] - t0;
-    int64_t k = d <= 0 ? 0 : (d + step_ns - 1) / step_ns - 1;
-    if (k >= steps) k = steps - 1;
+    const int64_t t = events.t_ns[e];
+    int64_t k;
+    if (t <= k_end && (k_cur == 0 || t > k_end - step_ns)) {
+      k = k_cur;
+    } else if (t > k_end) {
+      while (t > k_end && k_cur < steps - 1) {
+        ++k_cur;
+        k_end += step_ns;
+      }
+      k = k_cur;
+    } else {
+      const int64_t d = t - t0;
+      k = d <= 0 ? 0 : (d + step_ns - 1) / step_ns - 1;
+      if (k >= steps) k = steps - 1;
+    }
     local_[static_cast<std::size_t>(s) * steps + k] += 1.0f;
   }
   // Pass 2: sparse entries per neuron; clear the scratch.

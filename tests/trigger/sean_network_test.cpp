@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "sean_test_utils.hpp"
@@ -206,6 +207,43 @@ TEST(SeanCount, StepBoundariesAndPooling) {
   EventArray bad;
   bad.push_back(10, 0, t_end, 0);
   EXPECT_THROW(layout.Count(bad, 0, 1, t_end, 3), DataError);
+}
+
+/// Count's incremental step tracking equals k = ceil((t - t0) / step) - 1 clamped to [0, T-1],
+/// for time-ordered events (the fast path) and for shuffled ones (the fallback).
+TEST(SeanCount, IncrementalStepsEqualTheFormula) {
+  SeanNetworkOptions o;
+  o.cell_px = 3;
+  SeanInputLayout layout(o, 11, 7);
+  const int64_t t_end = 70'000'000, step = 1'000'000, steps = 10;
+  const int64_t t0 = t_end - steps * step;
+  Rng rng(7);
+  for (int order = 0; order < 2; ++order) {
+    EventArray ev;
+    std::vector<int64_t> ts;
+    for (int k = 0; k < 400; ++k) {
+      // boundaries, before the window and after its end included
+      int64_t t = t0 - 2 * step + static_cast<int64_t>(rng.UniformInt(static_cast<uint64_t>(13 * step)));
+      if (k % 7 == 0) t = t0 + static_cast<int64_t>(rng.UniformInt(11)) * step;
+      ts.push_back(t);
+    }
+    if (order == 0) std::sort(ts.begin(), ts.end());
+    std::vector<double> want(static_cast<std::size_t>(layout.num_neurons() * steps), 0.0);
+    for (int64_t t : ts) {
+      const int x = static_cast<int>(rng.UniformInt(11)), y = static_cast<int>(rng.UniformInt(7));
+      ev.push_back(static_cast<uint16_t>(x), static_cast<uint16_t>(y), t, 0);
+      const int64_t d = t - t0;
+      int64_t k = d <= 0 ? 0 : (d + step - 1) / step - 1;
+      k = std::min<int64_t>(k, steps - 1);
+      want[static_cast<std::size_t>(layout.NeuronOf(x, y, 0) * steps + k)] += 1.0;
+    }
+    const SeanCounts c = layout.Count(ev, 0, ev.size(), t_end, static_cast<int>(steps));
+    std::vector<double> got(want.size(), 0.0);
+    for (std::size_t a = 0; a < c.active(); ++a) {
+      for (int32_t e = c.offset[a]; e < c.offset[a + 1]; ++e) got[c.neuron[a] * steps + c.step[e]] += c.count[e];
+    }
+    EXPECT_EQ(got, want) << (order == 0 ? "ordered" : "shuffled");
+  }
 }
 
 /// Random stream through the sparse network vs the dense step-by-step reference.

@@ -153,6 +153,7 @@ class SeanInputLayout {
  private:
   int width_, height_, cell_px_, cells_x_, cells_y_, channels_;
   int64_t step_ns_;
+  std::vector<int32_t> cell_of_x_, row_of_y_;  // x / cell_px, (y / cell_px) cells_x
   mutable std::vector<int32_t> slot_;
   mutable std::vector<float> local_;
 };
