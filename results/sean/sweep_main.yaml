@@ -1,0 +1,13 @@
+# SEAN report sweep (issue 7): fixed-rate baselines vs THE-SEAN, the event-count baseline, 3 seeds,
+# on short twins of the reporting sequences (the tuning twins were rpg_desk and
+# mvsec_indoor_flying2). Run from /work/main:
+#   TSB_BIN=build-sean/apps/the_sean_bench /usr/bin/python3 scripts/sweep.py run results/sean/sweep_main.yaml --jobs 2
+name: sean_main
+out: /work/main/results/sean/main
+sequences:
+  - {name: rpg_box, path: /work/tw/demo}
+  - {name: mvsec_indoor_flying1, path: /work/tw/mvsec1_3s}
+  - {name: dsec_zurich_city_04a, path: /work/tw/sean_dsec_zurich_city_04a_2s}
+methods: [esvo, ts-the-sean, esvo2, aa-the-sean, ts-event-count]
+seeds: [1, 2, 3]
+threads: 1
