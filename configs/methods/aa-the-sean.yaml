@@ -9,10 +9,16 @@ trigger:
   policy: sean
   sean_scope: both
   sean:
-    # Reward constants the paper leaves open, chosen on the tuning twins rpg_desk and
-    # mvsec_indoor_flying2 (4 s, seed 1; results/sean/README.md): of r_idle_map/r_idle_track
-    # 1.1/0.6 (library default), 1.5/0.8, 2.0/1.0, 2.5/1.2, the last gave the lowest MTR, TTR and
-    # APE on both.
+    # Settings the paper leaves open, chosen on tuning twins (not the reported ones;
+    # results/sean/README.md): on rpg_desk 10 s (seed 1) r_idle_map 1.8 / r_idle_track 0.6 with the
+    # per-tick idle decay gamma^k and the idle input in the state gave the lowest APE with TTR
+    # 96 % / MTR 10 % after exploration; the paper-as-written stationary OFF reward (idle_decay
+    # once, no idle input) either maps on ~half the ticks (1.1/0.6) or stops mapping and tracking
+    # (2.5/1.2: tracking on 10 % of the ticks after exploration). Deviations from the
+    # paper's state and reward: idle_input_ticks, idle_decay per_tick.
+    network:
+      idle_input_ticks: 10
     reward:
-      r_idle_map: 2.5
-      r_idle_track: 1.2
+      r_idle_map: 1.8
+      r_idle_track: 0.6
+      idle_decay: per_tick
