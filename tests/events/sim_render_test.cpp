@@ -62,15 +62,16 @@ TEST(RenderDepth, GroundPlaneEndingJustBehindTheCameraIsHitEverywhereBelowTheHor
   // Regression (DSEC twin flood): a road rectangle whose near edge is close to the camera's z = 0
   // plane is clipped at z_clip into a polygon with vertices ~1e4 ray units away; its culling
   // polygon must still contain every ray that hits it. Camera 1.6 m above a 26 m wide road,
-  // looking along it; the road starts s metres behind the camera (s straddles the clip plane).
+  // looking along it, turned by `yaw`; the near-left corner of the road lies at depth zc, around
+  // the clip plane z = 1e-3 (the culling of the old code lost ~1000 pixels in most of these cases).
   const RayTable rays = RayTable::Pinhole(64, 48, 40.0, 40.0, 31.5, 23.5);
   const double h = 1.6;
-  for (double s : {-0.5, -1e-2, -1.1e-3, -1e-3, -9e-4, -1e-4, 0.0, 1e-4, 5e-4, 1e-3, 2e-3, 0.1, 1.0}) {
+  for (double yaw : {0.05, 0.1, 0.2, -0.05, -0.1, -0.2})
+  for (double zc : {2e-2, 3e-3, 1.5e-3, 1.1e-3, 1.0001e-3, 9e-4, 5e-4, 1e-4, -1e-3, -0.1}) {
     Scene scene;
-    // Camera frame: x right, y down, z forward; the road is the plane y = h, z from -s... to 20 m,
-    // slightly rotated about y so that its near edge is not parallel to the image rows.
-    const double yaw = 0.12;
+    // Camera frame: x right, y down, z forward; the road is the plane y = h.
     const Vec3 ex(std::sin(yaw), 0.0, std::cos(yaw)), ey(std::cos(yaw), 0.0, -std::sin(yaw));
+    const double s = (13.0 * std::sin(yaw) - zc) / std::cos(yaw);  // road start behind the camera along ex
     const Vec3 origin = Vec3(0.0, h, 0.0) - s * ex - 13.0 * ey;
     scene.planes.push_back(MakeRect(origin, ex, ey, 20.0 + s, 26.0, 0, "road"));
     std::vector<double> depth;
@@ -89,10 +90,10 @@ TEST(RenderDepth, GroundPlaneEndingJustBehindTheCameraIsHitEverywhereBelowTheHor
         const bool inside = ry > 0 && along > 0.05 && along < 20.0 + s - 0.05 && lateral > 0.05 && lateral < 25.95 &&
                             z > 1e-3;
         if (!inside) continue;
-        ASSERT_NEAR(depth[i], z, 1e-9 * z) << "s = " << s << ", pixel " << x << "," << y;
+        ASSERT_NEAR(depth[i], z, 1e-9 * z) << "yaw " << yaw << " zc " << zc << ", pixel " << x << "," << y;
         const int t = (y / 16) * grid.nx + x / 16;
         TileCandidates(planes, grid, t, &cand);
-        ASSERT_EQ(cand.size(), 1u) << "s = " << s << ": tile " << t << " lost the road";
+        ASSERT_EQ(cand.size(), 1u) << "yaw " << yaw << " zc " << zc << ": tile " << t << " lost the road";
       }
     }
   }

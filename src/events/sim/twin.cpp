@@ -124,10 +124,12 @@ TwinOptions PresetOptions(const std::string& name) {
     case TwinFormat::kRpg:
       o.scene.near_m = 0.5;
       o.scene.num_objects = 6;
-      // DAVIS240C rates of the real sequences (0.4-0.9 Mev/s per camera, conventions.md C.4):
-      // the defaults (log contrast 0.8, C = 0.2) gave 1.4 Mev/s on the demo window.
-      o.texture.log_contrast = 0.55;
-      o.events.contrast_pos = o.events.contrast_neg = 0.3;
+      // DAVIS240C rates (0.4-0.9 Mev/s per camera, conventions.md C.4): the defaults (log
+      // contrast 0.8, features from 10 px, C = 0.2) gave 1.4 Mev/s on the demo window; with
+      // these the four full RPG twins give 0.35-0.75 Mev/s (results/twins/realism.md).
+      o.texture.log_contrast = 0.6;
+      o.texture.min_feature_px = 16.0;
+      o.events.contrast_pos = o.events.contrast_neg = 0.25;
       break;
     case TwinFormat::kMvsec:
       o.scene.near_m = 1.0;
