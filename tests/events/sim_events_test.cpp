@@ -74,7 +74,10 @@ TEST(EventSimulator, EventCountPerPixelMatchesLogIntensityChangeOverThreshold) {
         tv += std::abs(L(u0 + speed * duration * (i + 1) / steps) - L(u0 + speed * duration * i / steps));
       }
       expected_total += tv / C;
-      actual_total += count[static_cast<std::size_t>(y) * cam.width + x];
+      const int n = count[static_cast<std::size_t>(y) * cam.width + x];
+      actual_total += n;
+      // Per pixel (the criterion): within 5% of the log-intensity change over C.
+      ASSERT_NEAR(n, tv / C, 0.05 * tv / C) << "pixel " << x << "," << y;
     }
   }
   ASSERT_GT(expected_total, 1e4);
