@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Tables of results/sean/README.md from sweep folders (runs/<id>/{job.yaml,metrics.csv,timing.csv,decisions.csv}).
 
-  summarize.py DIR [DIR ...]     Markdown to stdout
+  summarize.py DIR[=SUFFIX] [...]     Markdown to stdout; SUFFIX is appended to the SEAN variants' names
 
 Per sequence and variant: mean +- sample std over seeds of APE RMS [cm], TTR [%], MTR [%]; the %
 change of the means against the variant's fixed-rate baseline (ts-* vs esvo, aa-* vs esvo2); the
@@ -23,7 +23,8 @@ def mean_std(xs):
 
 def load(dirs):
     rows = []
-    for d in dirs:
+    for arg in dirs:
+        d, _, suffix = arg.partition("=")
         for run in sorted(glob.glob(os.path.join(d, "runs", "*"))):
             mpath = os.path.join(run, "metrics.csv")
             if not os.path.exists(mpath):
@@ -37,7 +38,10 @@ def load(dirs):
                 for r in csv.DictReader(fh):
                     if r.get("eps_map"):
                         eps.append(float(r["eps_map"]))
-            rows.append(dict(seq=job["sequence"], var=job["variant"], seed=job["seed"],
+            var = job["variant"]
+            if suffix and "sean" in var:
+                var += suffix
+            rows.append(dict(seq=job["sequence"], var=var, seed=job["seed"],
                              ape=float(m["ape_rms_cm"]) if m["ape_rms_cm"] else float("nan"),
                              ttr=float(m["ttr_pct"]), mtr=float(m["mtr_pct"]),
                              share=100.0 * sean_ms / (1000.0 * float(m["wall_s"])),
@@ -54,7 +58,8 @@ def main():
     seqs = sorted({r["seq"] for r in rows})
     order = ["esvo", "ts-the-sean", "ts-event-count", "esvo2", "aa-the-sean", "aa-the-sean-map",
              "aa-the-sean-track", "aa-the-sean-none", "aa-event-count"]
-    vars_ = sorted({r["var"] for r in rows}, key=lambda v: order.index(v) if v in order else 99)
+    base = lambda v: v.split(" ")[0]
+    vars_ = sorted({r["var"] for r in rows}, key=lambda v: (order.index(base(v)) if base(v) in order else 99, v))
     print("| sequence | method | n | APE RMS [cm] | dAPE | TTR [%] | dTTR | MTR [%] | dMTR | SEAN time share [%] | mean eps_map |")
     print("|---|---|---|---|---|---|---|---|---|---|---|")
     avg = {}

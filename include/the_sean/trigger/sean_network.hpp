@@ -44,10 +44,11 @@
 ///   8         1452 /   4800     0.06 / 0.53   1.2 /  2.5     1.00 1.00 1.00   0.81 0.87 0.88
 ///   16         374 /   1200     0.04 / 0.25   0.5 /  0.6     1.00 1.00 1.00   0.89 0.92 0.91
 /// Per pixel, each weight row is trained only when its pixel fires, and the network does not
-/// learn the rate within 1000 steps; pooling learns it and costs 10-100x less. Default (cell_px 0):
-/// 8 up to 346x260 (finer spatial detail at ~1.2 ms per training step), 16 above (8 would cost
-/// 2.5 ms per step at 640x480 for no better toy result). The toy is spatially uniform, so it
-/// cannot show what finer cells buy on real scenes.
+/// learn the rate within 1000 steps; pooling learns it and costs 10-100x less. Default cell_px 16
+/// at every resolution (cell_px 0 = the older rule, 8 up to 346x260 and 16 above): at the twins'
+/// event rates cell 8 kept SEAN at 0.6-2.2 ms CPU per tick even when training every 5th tick, cell
+/// 16 at 0.15-0.42 ms (results/sean/README.md). The toy is spatially uniform, so it cannot show
+/// what finer cells buy on real scenes.
 
 #include <Eigen/Core>
 #include <array>

@@ -46,9 +46,9 @@ struct SeanNetworkOptions {
   static constexpr bool kIsOptions = true;
   /// Side of the square input cell pooled into one LIF neuron [px]; 1 = one LIF neuron per pixel
   /// (the paper's "i-th pixel event trigger input"); 0 = by resolution: 8 up to 346x260 pixels,
-  /// 16 above (the paper's replay split), i.e. 44x33 = 1452 and 40x30 = 1200 neurons for MVSEC and
-  /// DSEC. Chosen by measurement (sean_network.hpp): per pixel learns the toy rate problem no
-  /// better than chance in 1000 steps and costs ~10x more per training step.
+  /// 16 above (the paper's replay split). Chosen by measurement (sean_network.hpp): per pixel
+  /// learns the toy rate problem no better than chance in 1000 steps and costs ~10x more per
+  /// training step.
   /// Default 16 at every resolution: with train_every_ticks 5 it keeps SEAN (both agents) at
   /// 0.17 / 0.26 / 0.53 ms CPU per tick at 240x180 / 346x260 / 640x480 on twin-like edge events
   /// (bench_trigger BM_SeanPolicyTick; cell 8: 0.58 / 1.09 / 2.23 ms), i.e. <= ~2 % of the
