@@ -9,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <cstdio>
 #include <limits>
 #include <memory>
@@ -37,11 +38,26 @@ std::string TwinDirOf(const std::string& seq) {
   return slash == std::string::npos ? std::string(".") : seq.substr(0, slash);
 }
 
+/// Diagnostics: one row per scored point of a published map (same lookup as ScoreDepthPoints).
+void AppendPointsCsv(const ReferenceMap& ref, const cv::Mat& depth, const Mat34& P_left, std::string* csv) {
+  for (std::size_t i = 0; i < ref.points_ref.size(); ++i) {
+    const std::vector<Vec3> one{ref.points_ref[i]};
+    const DepthPointErrors e = ScoreDepthPoints(one, depth, P_left, 2);
+    if (e.rel_err.empty()) continue;
+    const Vec3& p = ref.points_ref[i];
+    const Vec3 h = P_left.leftCols<3>() * p + P_left.col(3);
+    *csv += fmt::format("{},{:.2f},{:.2f},{:.4f},{:.4f},{:.5f},{},{:.5f},{}\n", FormatStampSec(ref.t_ns), h.x() / h.z(),
+                        h.y() / h.z(), p.z(), e.z_gt[0], e.rel_err[0], e.near_edge[0],
+                        i < ref.inv_depth_variance.size() ? std::sqrt(ref.inv_depth_variance[i]) : 0.0f,
+                        i < ref.age.size() ? ref.age[i] : -1);
+  }
+}
+
 }  // namespace
 
 CommandFn AddMapCommand(CLI::App& app) {
   struct Args {
-    std::string seq, poses, method = "esvo", out, twin, calib, format = "auto";
+    std::string seq, poses, method = "esvo", out, twin, calib, format = "auto", points_csv;
     std::vector<std::string> configs, sets;
     double t_start = 0.0, t_end = std::numeric_limits<double>::quiet_NaN();
     int threads = 1;
@@ -66,6 +82,8 @@ CommandFn AddMapCommand(CLI::App& app) {
   sub->add_option("--t-start", a->t_start, "start [s] relative to the first event")->capture_default_str();
   sub->add_option("--t-end", a->t_end, "end [s] relative to the first event (default: last event)");
   sub->add_option("--threads", a->threads, "worker threads (results do not depend on it)")->capture_default_str();
+  sub->add_option("--points-csv", a->points_csv,
+                  "also write every published point (t,u,v,z,z_gt,rel_err,near_edge,sigma,age) to this CSV (diagnostics)");
   sub->add_flag("--quiet", a->quiet, "no progress output");
   return [a]() {
     if (a->quiet) SetLogLevel(LogLevel::kQuiet);
@@ -118,6 +136,7 @@ CommandFn AddMapCommand(CLI::App& app) {
     TimeSurfaceFrame frame;
     AdaptiveAccumulationFrame aa_frame;
     DepthEvaluation eval(2, seq.rig.FocalBaseline());
+    std::string points_csv = "t,u,v,z,z_gt,rel_err,near_edge,sigma,age\n";
     std::string steps = "t,initialized,success,published,n_sgm,n_events,n_bm_matches,n_bm_valid,n_fused,map_size\n";
 
     const int64_t tick_ns = MsToNs(o.scheduler.tick_ms);
@@ -173,6 +192,7 @@ CommandFn AddMapCommand(CLI::App& app) {
           twin.RenderRectifiedDepth(ref.t_ns, &depth);
         }
         eval.Add(ref.t_ns, ref.points_ref, depth, seq.rig.P_left);
+        if (!a->points_csv.empty()) AppendPointsCsv(ref, depth, seq.rig.P_left, &points_csv);
         ++n_published;
       }
       progress.Update(static_cast<double>(t - t0) / static_cast<double>(t1 - t0),
@@ -193,6 +213,7 @@ CommandFn AddMapCommand(CLI::App& app) {
     WriteFileAtomic(JoinPath(a->out, "summary.json"), summary);
     WriteFileAtomic(JoinPath(a->out, "steps.csv"), steps);
     WriteFileAtomic(JoinPath(a->out, "timing.csv"), timer.ToCsv());
+    if (!a->points_csv.empty()) WriteFileAtomic(a->points_csv, points_csv);
 
     const DepthErrorStats all = eval.Pooled();
     std::printf("%s mapping on %s with ground-truth poses, %.2f s: %d calls, %zu published depth frames\n",

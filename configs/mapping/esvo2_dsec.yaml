@@ -13,7 +13,7 @@ mapping:
   inv_depth_max: 0.25
   residual_vis_threshold: 30
   residual_vis_threshold_ln: 30
-  stdvar_vis_threshold: 1.0
+  stdvar_vis_threshold: 0.005    # ESVO2 dsec 1.0: results/mapping/README.md
   stdvar_vis_threshold_ln: 1.0
   age_vis_threshold: 1
   fusion_radius: 1
@@ -23,7 +23,7 @@ mapping:
   max_fusion_points: 20000
   denoising: false
   smooth_time_surface: true
-  regularization: false
+  regularization: true       # ESVO2 dsec false; ESVO dsec true (20/32/32): results/mapping/README.md
   regularization_radius: 20
   regularization_min_neighbours: 32
   regularization_min_close: 32
@@ -43,8 +43,9 @@ mapping:
   tdist_scale: 17.277
   bm_min_disparity: 0
   bm_max_disparity: 150      # -> static bound <= 81
-  bm_step: 3
-  bm_zncc_threshold: 0.2
+  bm_step: 1                 # ESVO2 dsec 3 (coarse-to-fine); 1 as ESVO: results/mapping/README.md
+  bm_zncc_threshold: 0.1    # ESVO2 dsec 0.2; ESVO's 0.1: results/mapping/README.md
+  bm_subpixel: true          # not ESVO2: results/mapping/README.md
   sgm:
     num_disparities: 160     # BM_max_disparity 150, rounded up to a multiple of 16
     block_size: 11

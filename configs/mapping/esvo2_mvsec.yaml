@@ -13,7 +13,7 @@ mapping:
   inv_depth_max: 1.0
   residual_vis_threshold: 20
   residual_vis_threshold_ln: 30
-  stdvar_vis_threshold: 0.15
+  stdvar_vis_threshold: 0.02     # ESVO2 upenn 0.15: results/mapping/README.md
   stdvar_vis_threshold_ln: 1.0
   age_vis_threshold: 1
   fusion_radius: 0
@@ -45,6 +45,7 @@ mapping:
   bm_max_disparity: 40
   bm_step: 1
   bm_zncc_threshold: 0.1
+  bm_subpixel: true          # not ESVO2: results/mapping/README.md
   sgm:
     num_disparities: 48
     block_size: 11

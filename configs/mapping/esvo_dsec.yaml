@@ -6,10 +6,10 @@ time_surface:
   tracking_blur_kernel: 5
 mapping:
   method: esvo
-  inv_depth_min: 0.001
+  inv_depth_min: 0.02         # ESVO dsec 0.001 (1000 m); 50 m: results/mapping/README.md
   inv_depth_max: 0.25
   residual_vis_threshold: 30
-  stdvar_vis_threshold: 1.0
+  stdvar_vis_threshold: 0.005    # ESVO dsec 1.0 (no culling); ~1.7 px disparity: results/mapping/README.md
   age_vis_threshold: 1
   fusion_radius: 1
   fusion_strategy: const_frames

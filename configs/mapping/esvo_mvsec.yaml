@@ -9,7 +9,7 @@ mapping:
   inv_depth_min: 0.16
   inv_depth_max: 1.0
   residual_vis_threshold: 20
-  stdvar_vis_threshold: 0.15
+  stdvar_vis_threshold: 0.015    # ESVO upenn 0.15; rpg's 0.015 (~0.3 px disparity here): results/mapping/README.md
   age_vis_threshold: 1
   fusion_radius: 0
   fusion_strategy: const_points
@@ -17,7 +17,7 @@ mapping:
   max_fusion_points: 3000
   denoising: false
   smooth_time_surface: false
-  regularization: false
+  regularization: true           # ESVO upenn false; rpg/DSEC true: results/mapping/README.md
   regularization_radius: 5
   regularization_min_neighbours: 8
   regularization_min_close: 8

@@ -239,6 +239,21 @@ BmStatus BlockMatcher::MatchEsvo2(const cv::Mat& ts_left, const cv::Mat& ts_righ
   if (!(min_cost <= 1.02 * thr)) return BmStatus::kAboveThreshold;
   m->disparity = best;
   m->cost = min_cost;
+  m->subpixel = 0.0;
+  // Sub-pixel vertex of the exact costs around the minimum (c(d) = 0.5 (1 - ZNCC)).
+  double c_nb[2] = {-1.0, -1.0};
+  for (int k = 0; k < 2; ++k) {
+    const int d = best + (k == 0 ? -1 : 1);
+    const int x2 = m->x1 - d;
+    if (d < low || d > up || !PatchInside(x2, m->y1, W, H) || x2 - hx < col0 || x2 + hx > col1) continue;
+    int64_t sr, srr;
+    strip.Window(x2 - hx, w, &sr, &srr);
+    c_nb[k] = 0.5 * (1.0 - ZnccFromSums(n, sl, sll, sr, srr, CrossSum(ts_left, ts_right, lx, x2 - hx, ty, w, h)));
+  }
+  if (c_nb[0] >= 0.0 && c_nb[1] >= 0.0) {
+    const double curv = c_nb[0] - 2.0 * min_cost + c_nb[1];
+    if (curv > 1e-12) m->subpixel = std::clamp(0.5 * (c_nb[0] - c_nb[1]) / curv, -0.5, 0.5);
+  }
   return BmStatus::kMatched;
 }
 

@@ -359,7 +359,7 @@ MappingResult StereoMapper::Step(const MappingInput& in) {
       DepthProblem problem(dp_, cam_, bm_left_, bm_right_);
       for (std::size_t k = b; k < e; ++k) {
         const std::size_t i = idx[k];
-        const double rho0 = bm[i].disparity / fxb;
+        const double rho0 = (bm[i].disparity + (esvo2() && o_.bm_subpixel ? bm[i].subpixel : 0.0)) / fxb;
         problem.Set(Vec2(bm[i].x_left, bm[i].y_left), T_obs_world * set.T_world_cam[pose[i]]);
         if (esvo2()) {
           EvaluateInverseDepthVariance(problem, rho0, &est[k]);
@@ -509,12 +509,14 @@ void StereoMapper::Publish(const MappingInput& in) {
   ref_.T_world_ref = in.T_world_obs;
   ref_.points_ref.clear();
   ref_.inv_depth_variance.clear();
+  ref_.age.clear();
   ref_.points_ref.reserve(map_.size());
   ref_.inv_depth_variance.reserve(map_.size());
   // ESVO publishes p_cam of every element of the depth frame.
   for (const DepthPoint& p : map_.points()) {
     ref_.points_ref.push_back(p.p_cam);
     ref_.inv_depth_variance.push_back(static_cast<float>(p.variance));
+    ref_.age.push_back(p.age);
   }
   has_ref_ = true;
 }

@@ -5,7 +5,8 @@
 // The scene is a fronto-parallel plane carrying an edge-like time surface (thin bright ridges
 // decaying to 0, as a TS of moving edges looks), events on its ridge pixels within the last
 // 10 ms, and the real calibrations' rectified cameras and masks. Run single-threaded
-// (ThreadPool(1), cv::setNumThreads(0)) unless the benchmark name says otherwise:
+// (ThreadPool(1), cv::setNumThreads(0)) unless the benchmark name says otherwise; mapping steps
+// report process CPU time (all threads: with threads:1 the one worker core):
 //   build-map/tests/benchmarks/bench_mapping --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 
 #include <benchmark/benchmark.h>
@@ -190,10 +191,10 @@ void BM_MappingStepEsvo346(benchmark::State& s) { MappingStep(s, MappingMethod::
 void BM_MappingStepEsvo2_346(benchmark::State& s) { MappingStep(s, MappingMethod::kEsvo2, false); }
 void BM_MappingStepEsvo640(benchmark::State& s) { MappingStep(s, MappingMethod::kEsvo, true); }
 void BM_MappingStepEsvo2_640(benchmark::State& s) { MappingStep(s, MappingMethod::kEsvo2, true); }
-BENCHMARK(BM_MappingStepEsvo346)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_MappingStepEsvo2_346)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_MappingStepEsvo640)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_MappingStepEsvo2_640)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MappingStepEsvo346)->MeasureProcessCPUTime()->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MappingStepEsvo2_346)->MeasureProcessCPUTime()->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MappingStepEsvo640)->MeasureProcessCPUTime()->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MappingStepEsvo2_640)->MeasureProcessCPUTime()->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 void TsRender(benchmark::State& state, const std::string& calib, TimeSurfaceMode mode) {
   cv::setNumThreads(0);

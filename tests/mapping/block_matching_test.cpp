@@ -78,6 +78,34 @@ TEST_F(BlockMatchingTest, RecoversKnownDisparityAllVariants) {
   }
 }
 
+TEST_F(BlockMatchingTest, Esvo2SubpixelVertexRecoversFractionalDisparity) {
+  // Right image shifted by a fractional disparity: the integer match is off by up to 0.5 px,
+  // the parabola vertex of the costs at d - 1, d, d + 1 must land much closer.
+  for (double d_true : {12.3, 17.7, 25.5}) {
+    const cv::Mat right = testing::RenderShifted(kW, kH, d_true);
+    BlockMatchingParams p;
+    p.min_disparity = 1;
+    p.max_disparity = 40;
+    p.threshold = 0.2;
+    BlockMatcher bm(p);
+    double err_int = 0.0, err_sub = 0.0;
+    int n = 0;
+    for (int y = 6; y < kH - 6; y += 5) {
+      for (int x = 60; x < kW - 10; x += 7) {
+        BlockMatch m;
+        ASSERT_EQ(bm.MatchEsvo2(left_, right, mask_, static_cast<float>(x), static_cast<float>(y), &m),
+                  BmStatus::kMatched);
+        EXPECT_LE(std::abs(m.subpixel), 0.5);
+        err_int += std::abs(m.disparity - d_true);
+        err_sub += std::abs(m.disparity + m.subpixel - d_true);
+        ++n;
+      }
+    }
+    EXPECT_GT(err_int / n, 0.25) << d_true;
+    EXPECT_LT(err_sub / n, 0.12) << d_true;
+  }
+}
+
 TEST_F(BlockMatchingTest, RejectsUnusableCoordinates) {
   BlockMatcher bm(BlockMatchingParams{});
   BlockMatch m;

@@ -57,7 +57,9 @@ TEST(MappingConfigs, PublishedPerDatasetValues) {
   EXPECT_TRUE(er.mapping.denoising);
   EXPECT_EQ(er.mapping.tdist_nu, 2.1897);
   EXPECT_EQ(em.mapping.inv_depth_min, 0.16);
-  EXPECT_FALSE(em.mapping.regularization);
+  // Deviations from ESVO upenn (regularisation off, sigma 0.15), measured in results/mapping/README.md.
+  EXPECT_TRUE(em.mapping.regularization);
+  EXPECT_EQ(em.mapping.stdvar_vis_threshold, 0.015);
   EXPECT_EQ(em.mapping.max_fusion_points, 3000);
   EXPECT_EQ(ed.mapping.process_event_num, 10000);
   EXPECT_EQ(ed.mapping.fusion_strategy, FusionStrategy::kConstFrames);
@@ -73,7 +75,7 @@ TEST(MappingConfigs, PublishedPerDatasetValues) {
   EXPECT_EQ(xr.mapping.age_vis_threshold, 2);
   EXPECT_EQ(xm.mapping.process_event_num, 3000);
   EXPECT_EQ(xm.mapping.aa_cells_x, 8);
-  EXPECT_EQ(xd.mapping.bm_step, 3);
+  EXPECT_EQ(xd.mapping.bm_step, 1);  // ESVO2 dsec: 3 (results/mapping/README.md)
   EXPECT_EQ(xd.mapping.eta_select_points, 0.2);
   EXPECT_TRUE(xd.mapping.large_scale);
   EXPECT_EQ(xd.mapping.sgm.num_disparities, 160);

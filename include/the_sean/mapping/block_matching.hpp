@@ -40,6 +40,10 @@ struct BlockMatch {
   int x1 = 0, y1 = 0;            ///< floor of it: the patch centre
   int disparity = 0;             ///< [px], right patch centre at (x1 - disparity, y1)
   double cost = 1.0;             ///< 0.5 (1 - ZNCC) of the best candidate
+  /// esvo2: vertex of the parabola through the costs at disparity - 1, disparity, disparity + 1
+  /// (offset in [-0.5, 0.5] px added to `disparity`; 0 if a neighbour is invalid or the cost is
+  /// not convex there). Used only with MappingOptions::bm_subpixel (not ESVO2).
+  double subpixel = 0.0;
 };
 
 /// Why a coordinate was not matched (for diagnostics and tests).

@@ -28,6 +28,7 @@ struct ReferenceMap {
   SE3 T_world_ref = SE3::Identity();  ///< pose of rect_left at t_ns
   std::vector<Vec3> points_ref;       ///< points in the reference (rect_left at t_ns) frame [m]
   std::vector<float> inv_depth_variance;  ///< per point sigma^2 of the inverse depth [1/m^2]
+  std::vector<int> age;                   ///< per point fusion count (ESVO age, +2 per fusion)
 };
 
 /// Everything a mapping call reads; pointers are owned by the caller and valid during the call.

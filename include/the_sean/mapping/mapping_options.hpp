@@ -56,6 +56,10 @@ struct MappingOptions {
   int bm_max_disparity = 40;         ///< [px]
   int bm_step = 1;                   ///< coarse search step [px]
   double bm_zncc_threshold = 0.1;    ///< accept if 0.5 (1 - ZNCC) <= this
+  /// esvo2: start from the parabolic sub-pixel disparity of the BM costs instead of the integer
+  /// one (not ESVO2, whose variance-only evaluation keeps integer disparities; see
+  /// results/mapping/README.md). esvo refines rho by LM and ignores it.
+  bool bm_subpixel = false;
   double residual_vis_threshold = 20;  ///< culling: per-pixel residual [TS units]
   double stdvar_vis_threshold = 0.015; ///< culling: max sigma of the inverse depth [1/m]
   int age_vis_threshold = 1;         ///< min fusions for a point to be kept when cleaning
@@ -116,6 +120,7 @@ struct MappingOptions {
     v("bm_max_disparity", bm_max_disparity);
     v("bm_step", bm_step);
     v("bm_zncc_threshold", bm_zncc_threshold);
+    v("bm_subpixel", bm_subpixel);
     v("residual_vis_threshold", residual_vis_threshold);
     v("stdvar_vis_threshold", stdvar_vis_threshold);
     v("age_vis_threshold", age_vis_threshold);
