@@ -9,7 +9,7 @@ adaptive_accumulation:
   cells_y: 6
 mapping:
   method: esvo2
-  inv_depth_min: 0.001
+  inv_depth_min: 0.02         # ESVO2 dsec 0.001 (1000 m); 50 m: results/mapping/README.md
   inv_depth_max: 0.25
   residual_vis_threshold: 30
   residual_vis_threshold_ln: 30
