@@ -163,7 +163,7 @@ else
 fi
 
 t0=$(date +%s)
-PRE="Set \`$SET\` ($( [[ -n $TWINS ]] && echo "digital twins: synthetic scenes on the real trajectories and calibrations, not the paper's data" || echo "datasets under $DATA")$( [[ $QUICK -eq 1 ]] && echo "; --quick: ${QDUR} s windows")). "
+PRE="Set \`$SET\` ($( [[ -n $TWINS ]] && echo "digital twins: synthetic scenes on the real trajectories and calibrations, not the paper's data" || echo "datasets under $DATA")$( [[ $QUICK -eq 1 ]] && echo "; --quick: ${QDUR} s windows" || true)). "
 (cd "$ROOT/scripts" && $PY -c '
 import sys
 from tsb import tables
