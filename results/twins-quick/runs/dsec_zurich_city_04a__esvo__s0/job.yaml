@@ -1,0 +1,26 @@
+id: dsec_zurich_city_04a__esvo__s0
+sequence: dsec_zurich_city_04a
+variant: esvo
+method: esvo
+sean: null
+seed: 0
+params: {}
+threads: 1
+dataset: dsec
+paper_name: city04a
+sequence_path: /work/main/build/twins/quick-2s/dsec_zurich_city_04a
+gt: /work/main/build/twins/quick-2s/dsec_zurich_city_04a/groundtruth.txt
+command:
+- /work/main/build/apps/the_sean_bench
+- run
+- /work/main/build/twins/quick-2s/dsec_zurich_city_04a
+- --method
+- esvo
+- --out
+- /work/main/results/twins-quick/runs/dsec_zurich_city_04a__esvo__s0
+- --seed
+- '0'
+- --threads
+- '1'
+- --quiet
+index: 64

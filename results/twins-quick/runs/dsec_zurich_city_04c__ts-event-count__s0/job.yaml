@@ -1,0 +1,26 @@
+id: dsec_zurich_city_04c__ts-event-count__s0
+sequence: dsec_zurich_city_04c
+variant: ts-event-count
+method: ts-event-count
+sean: null
+seed: 0
+params: {}
+threads: 1
+dataset: dsec
+paper_name: city04c
+sequence_path: /work/main/build/twins/quick-2s/dsec_zurich_city_04c
+gt: /work/main/build/twins/quick-2s/dsec_zurich_city_04c/groundtruth.txt
+command:
+- /work/main/build/apps/the_sean_bench
+- run
+- /work/main/build/twins/quick-2s/dsec_zurich_city_04c
+- --method
+- ts-event-count
+- --out
+- /work/main/results/twins-quick/runs/dsec_zurich_city_04c__ts-event-count__s0
+- --seed
+- '0'
+- --threads
+- '1'
+- --quiet
+index: 89

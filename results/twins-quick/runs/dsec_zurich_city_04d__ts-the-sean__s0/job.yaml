@@ -1,0 +1,26 @@
+id: dsec_zurich_city_04d__ts-the-sean__s0
+sequence: dsec_zurich_city_04d
+variant: ts-the-sean
+method: ts-the-sean
+sean: null
+seed: 0
+params: {}
+threads: 1
+dataset: dsec
+paper_name: city04d
+sequence_path: /work/main/build/twins/quick-2s/dsec_zurich_city_04d
+gt: /work/main/build/twins/quick-2s/dsec_zurich_city_04d/groundtruth.txt
+command:
+- /work/main/build/apps/the_sean_bench
+- run
+- /work/main/build/twins/quick-2s/dsec_zurich_city_04d
+- --method
+- ts-the-sean
+- --out
+- /work/main/results/twins-quick/runs/dsec_zurich_city_04d__ts-the-sean__s0
+- --seed
+- '0'
+- --threads
+- '1'
+- --quiet
+index: 93

@@ -1,0 +1,26 @@
+id: mvsec_indoor_flying1__ts-event-count__s0
+sequence: mvsec_indoor_flying1
+variant: ts-event-count
+method: ts-event-count
+sean: null
+seed: 0
+params: {}
+threads: 1
+dataset: mvsec
+paper_name: indoor1
+sequence_path: /work/main/build/twins/quick-2s/mvsec_indoor_flying1
+gt: /work/main/build/twins/quick-2s/mvsec_indoor_flying1/groundtruth.txt
+command:
+- /work/main/build/apps/the_sean_bench
+- run
+- /work/main/build/twins/quick-2s/mvsec_indoor_flying1
+- --method
+- ts-event-count
+- --out
+- /work/main/results/twins-quick/runs/mvsec_indoor_flying1__ts-event-count__s0
+- --seed
+- '0'
+- --threads
+- '1'
+- --quiet
+index: 44

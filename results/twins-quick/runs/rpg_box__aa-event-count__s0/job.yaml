@@ -1,0 +1,26 @@
+id: rpg_box__aa-event-count__s0
+sequence: rpg_box
+variant: aa-event-count
+method: aa-event-count
+sean: null
+seed: 0
+params: {}
+threads: 1
+dataset: rpg
+paper_name: box
+sequence_path: /work/main/build/twins/quick-2s/rpg_box
+gt: /work/main/build/twins/quick-2s/rpg_box/groundtruth.txt
+command:
+- /work/main/build/apps/the_sean_bench
+- run
+- /work/main/build/twins/quick-2s/rpg_box
+- --method
+- aa-event-count
+- --out
+- /work/main/results/twins-quick/runs/rpg_box__aa-event-count__s0
+- --seed
+- '0'
+- --threads
+- '1'
+- --quiet
+index: 9

@@ -1,0 +1,26 @@
+id: rpg_desk__aa-event-count__s0
+sequence: rpg_desk
+variant: aa-event-count
+method: aa-event-count
+sean: null
+seed: 0
+params: {}
+threads: 1
+dataset: rpg
+paper_name: desk
+sequence_path: /work/main/build/twins/quick-2s/rpg_desk
+gt: /work/main/build/twins/quick-2s/rpg_desk/groundtruth.txt
+command:
+- /work/main/build/apps/the_sean_bench
+- run
+- /work/main/build/twins/quick-2s/rpg_desk
+- --method
+- aa-event-count
+- --out
+- /work/main/results/twins-quick/runs/rpg_desk__aa-event-count__s0
+- --seed
+- '0'
+- --threads
+- '1'
+- --quiet
+index: 36
