@@ -31,13 +31,6 @@ namespace the_sean::apps {
 
 namespace {
 
-/// The twin folder of a sequence path: the folder itself, or the folder holding the file.
-std::string TwinDirOf(const std::string& seq) {
-  if (DirExists(seq)) return seq;
-  const std::size_t slash = seq.find_last_of('/');
-  return slash == std::string::npos ? std::string(".") : seq.substr(0, slash);
-}
-
 /// Diagnostics: one row per scored point of a published map (same lookup as ScoreDepthPoints).
 void AppendPointsCsv(const ReferenceMap& ref, const cv::Mat& depth, const Mat34& P_left, std::string* csv) {
   for (std::size_t i = 0; i < ref.points_ref.size(); ++i) {

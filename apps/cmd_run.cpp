@@ -10,6 +10,7 @@
 #include "commands.hpp"
 #include "the_sean/eval/run_report.hpp"
 #include "the_sean/events/sequence.hpp"
+#include "the_sean/events/sim/twin.hpp"
 #include "the_sean/pipeline/presets.hpp"
 #include "the_sean/pipeline/runner.hpp"
 #include "the_sean/util/error.hpp"
@@ -22,6 +23,7 @@ namespace the_sean::apps {
 CommandFn AddRunCommand(CLI::App& app) {
   struct Args {
     std::string seq, method = "esvo", out, gt, calib, format = "auto", sequence_config, data_root, sean;
+    std::string oracle = "none";
     std::vector<std::string> configs, sets;
     double t_start = std::numeric_limits<double>::quiet_NaN(), t_end = std::numeric_limits<double>::quiet_NaN();
     double duration = std::numeric_limits<double>::quiet_NaN();
@@ -51,6 +53,11 @@ CommandFn AddRunCommand(CLI::App& app) {
   sub->add_option("--seed", a->seed, "seed of every random choice (sampling, exploration)")->capture_default_str();
   sub->add_option("--threads", a->threads, "worker threads (results do not depend on it)")->capture_default_str();
   sub->add_flag("--quiet", a->quiet, "no progress output");
+  sub->add_option("--oracle", a->oracle,
+                  "diagnostic: ground-truth poses (the twin's exact motion, else --gt) for mapping (map-poses), as "
+                  "every tracking solve's start (track-init), or both; isolates tracking from map errors")
+      ->check(CLI::IsMember({"none", "map-poses", "track-init", "both"}))
+      ->capture_default_str();
   return [a]() {
     if (a->quiet) SetLogLevel(LogLevel::kQuiet);
     TSB_ENSURE(a->threads >= 1, UsageError, "--threads must be >= 1, got {}", a->threads);
@@ -102,6 +109,24 @@ CommandFn AddRunCommand(CLI::App& app) {
       control.t_end_ns = std::min(control.t_end_ns, begin + SecToNs(a->duration));
     }
 
+    if (a->oracle != "none") {
+      control.oracle_map_poses = a->oracle == "map-poses" || a->oracle == "both";
+      control.oracle_track_init = a->oracle == "track-init" || a->oracle == "both";
+      const std::string twin_dir = TwinDirOf(seq_path);
+      if (!twin_dir.empty() && FileExists(JoinPath(twin_dir, "twin.yaml"))) {
+        auto twin = std::make_shared<TwinGroundTruth>(LoadTwinGroundTruth(twin_dir));
+        control.oracle_pose = [twin](int64_t t, SE3* T) {
+          if (t < twin->t_begin_ns() || t > twin->t_end_ns()) return false;
+          *T = twin->PoseRectLeft(t);
+          return true;
+        };
+      } else {
+        TSB_ENSURE(seq.gt.has_value(), UsageError, "--oracle {} needs ground truth (--gt) or a digital twin", a->oracle);
+        auto gt_rect = std::make_shared<Trajectory>(seq.gt->RightMultiplied(seq.rig.T_left_rectleft()));
+        control.oracle_pose = [gt_rect](int64_t t, SE3* T) { return gt_rect->Interpolate(t, T); };
+      }
+    }
+
     MakeDirs(a->out);
     WriteFileAtomic(JoinPath(a->out, "config.yaml"),
                     "# resolved configuration of: the_sean_bench run, sources applied in order:\n# " +
@@ -110,7 +135,8 @@ CommandFn AddRunCommand(CLI::App& app) {
                           for (const auto& src : cfg.sources) s += (s.empty() ? "" : ", ") + src;
                           return s;
                         }() +
-                        fmt::format("\n# sequence: {}  seed: {}  threads: {}\n", seq_path, a->seed, a->threads) +
+                        fmt::format("\n# sequence: {}  seed: {}  threads: {}{}\n", seq_path, a->seed, a->threads,
+                                    a->oracle == "none" ? "" : "  oracle: " + a->oracle) +
                         OptionsToYaml(cfg.options));
     DecisionsCsvWriter decisions(JoinPath(a->out, "decisions.csv"));
     control.on_tick = [&decisions](const TickRecord& r) { decisions.Write(r); };

@@ -63,6 +63,19 @@ const TimeSurfaceFrame& Estimator::StereoFrame(int64_t t_ns) {
   return frame_;
 }
 
+void Estimator::SetOracle(PoseFn pose, bool map_poses, bool track_init) {
+  oracle_ = std::move(pose);
+  oracle_map_poses_ = map_poses && oracle_ != nullptr;
+  oracle_track_init_ = track_init && oracle_ != nullptr;
+}
+
+bool Estimator::OraclePose(int64_t t_ns, SE3* T_world_rectleft) const {
+  SE3 T_gtworld_rectleft;
+  if (!oracle_aligned_ || !oracle_(t_ns, &T_gtworld_rectleft)) return false;
+  *T_world_rectleft = T_world_gtworld_ * T_gtworld_rectleft;
+  return true;
+}
+
 bool Estimator::PoseAt(int64_t t_ns, SE3* T) const {
   if (trajectory_.empty()) return false;
   if (t_ns >= trajectory_.t_end_ns()) {
@@ -95,7 +108,11 @@ MappingInput Estimator::MakeMappingInput(int64_t t_ns, const SE3& T_world_obs) {
     in.aa = &aa_frame_;
   }
   if (initialized_) {
-    in.pose_at = [this](int64_t t, SE3* T) { return PoseAt(t, T); };
+    if (oracle_map_poses_ && oracle_aligned_) {
+      in.pose_at = [this](int64_t t, SE3* T) { return OraclePose(t, T); };
+    } else {
+      in.pose_at = [this](int64_t t, SE3* T) { return PoseAt(t, T); };
+    }
   }
   return in;
 }
@@ -108,6 +125,7 @@ TrackingResult Estimator::RunTracking(int64_t t_ns) {
     const double s = static_cast<double>(t_ns - t_cur_ns_) / static_cast<double>(velocity_dt_ns_);
     T_init = T_world_cur_ * ExpSE3(s * LogSE3(velocity_));
   }
+  if (oracle_track_init_) OraclePose(t_ns, &T_init);
   TrackingResult r;
   {
     ScopedStage st(timer_, "tracking");
@@ -147,6 +165,9 @@ EstimatorTick Estimator::Tick(int64_t t_ns, bool map, bool track) {
           static_cast<int>(ref->points_ref.size()) >= options_.scheduler.min_map_points) {
         initialized_ = true;
         T_world_cur_ = T_world_anchor_;
+        SE3 T_gtworld_init;
+        oracle_aligned_ = oracle_ != nullptr && oracle_(t_ns, &T_gtworld_init);
+        if (oracle_aligned_) T_world_gtworld_ = T_world_anchor_ * T_gtworld_init.inverse();
         t_cur_ns_ = t_ns;
         tracker_->SetReference(*ref);
         if (trajectory_.empty() || t_ns > trajectory_.t_end_ns()) trajectory_.Push(t_ns, T_world_cur_);
@@ -186,7 +207,9 @@ EstimatorTick Estimator::Tick(int64_t t_ns, bool map, bool track) {
 
   if (map) {
     tick.outcome.mapped = true;
-    MappingInput in = MakeMappingInput(t_ns, T_world_cur_);
+    SE3 T_world_obs = T_world_cur_;
+    if (oracle_map_poses_) OraclePose(t_ns, &T_world_obs);
+    MappingInput in = MakeMappingInput(t_ns, T_world_obs);
     {
       ScopedStage s(timer_, "mapping");
       tick.mapping = mapper_->Step(in);

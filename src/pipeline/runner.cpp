@@ -32,6 +32,7 @@ RunSummary RunPipeline(const Sequence& seq, const RunOptions& options, const Run
 
   ThreadPool pool(control.threads);
   Estimator estimator(options, seq.rig, seq.rect_left, seq.rect_right, &pool, &summary.timer, control.seed);
+  if (control.oracle_pose) estimator.SetOracle(control.oracle_pose, control.oracle_map_poses, control.oracle_track_init);
   PolicyContext ctx;
   ctx.sensor_width = seq.rig.left.width;
   ctx.sensor_height = seq.rig.left.height;

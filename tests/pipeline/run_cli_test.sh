@@ -6,6 +6,10 @@
 #                                            metrics.csv equal except wall_s, rtf, peak_rss_mb
 #   run_cli_test.sh BIN SCRATCH accuracy     the --threads 1 run: files well formed, APE and TTR
 #                                            within the bounds below
+#   run_cli_test.sh BIN SCRATCH oracle       --oracle both (ground-truth poses for mapping and as
+#                                            every tracking start): APE below the plain run's and
+#                                            below 1 cm; the oracle is named in config.yaml; a bad
+#                                            --oracle value exits 2 naming the allowed values
 # The twin: 1 s of the demo preset (rpg_box, 240x180), clean sensor, contrast 0.4 instead of 0.2
 # (half the events, to keep the test short). Bounds (loose but meaningful, not tuned to the
 # result): after the SGM initialisation ESVO must track the whole second without loss
@@ -119,6 +123,23 @@ if abs(share - 100) > 0.1 or abs(tshare - 100) > 0.1:
     fail("ops.csv shares sum to %.2f / %.2f %%" % (share, tshare))
 print("ok")
 EOF
+    ;;
+  oracle)
+    R=$SCRATCH/det_t1
+    [[ -f $R/metrics.csv ]] || fail "no run (determinism test did not run)"
+    "$BIN" run "$TWIN" --method esvo --seed 7 --quiet --oracle both --out "$SCRATCH/oracle" \
+      > "$SCRATCH/oracle.log" 2>&1 || { cat "$SCRATCH/oracle.log" >&2; fail "run --oracle both"; }
+    grep -q '^# sequence: .* oracle: both$' "$SCRATCH/oracle/config.yaml" || fail "config.yaml does not name the oracle"
+    plain=$(tail -1 "$R/metrics.csv" | cut -d, -f3)
+    oracle=$(tail -1 "$SCRATCH/oracle/metrics.csv" | cut -d, -f3)
+    echo "APE RMS plain $plain cm, oracle both $oracle cm"
+    awk -v p="$plain" -v o="$oracle" 'BEGIN { exit !(o < p && o < 1.0) }' || fail "oracle APE $oracle cm not below plain $plain cm and 1 cm"
+    set +e
+    msg=$("$BIN" run "$TWIN" --oracle everything --out "$SCRATCH/oracle_bad" 2>&1); rc=$?
+    set -e
+    [[ $rc -eq 2 ]] || fail "--oracle everything: exit $rc, expected 2"
+    [[ $msg == *"none,map-poses,track-init,both"* ]] || fail "--oracle everything: message does not list the values: $msg"
+    [[ ! -e $SCRATCH/oracle_bad ]] || fail "--oracle everything created its output directory"
     ;;
   *) fail "unknown mode $MODE" ;;
 esac

@@ -12,6 +12,7 @@
 /// runs tracking first (SchedulerOptions::map_without_track = track) or uses the last pose.
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -61,6 +62,14 @@ class Estimator {
   /// Operation counts of the TS, AA, tracking and mapping calls so far (ops_count.hpp).
   const OpsLedger& ops() const { return ops_; }
 
+  /// Ground-truth pose provider T_gtworld_rectleft(t) for the oracle diagnostics (false outside it).
+  using PoseFn = std::function<bool(int64_t, SE3*)>;
+  /// Oracle diagnostics (off unless set): map_poses feeds mapping the ground-truth poses instead of
+  /// the tracked ones; track_init starts every tracking solve at the ground-truth pose. Ground truth
+  /// is expressed in the estimator's world by T_world_gtworld = T_world_init * T_gtworld_init^-1,
+  /// fixed at each (re-)initialisation. Isolates tracking error from map error (README, issue 6).
+  void SetOracle(PoseFn pose, bool map_poses, bool track_init);
+
  private:
   const TimeSurfaceFrame& LeftFrame(int64_t t_ns);
   const TimeSurfaceFrame& StereoFrame(int64_t t_ns);
@@ -68,6 +77,7 @@ class Estimator {
   MappingInput MakeMappingInput(int64_t t_ns, const SE3& T_world_obs);
   void Lose(int64_t t_ns, EstimatorTick* tick);
   bool PoseAt(int64_t t_ns, SE3* T) const;
+  bool OraclePose(int64_t t_ns, SE3* T_world_rectleft) const;
 
   RunOptions options_;
   const StereoRig& rig_;
@@ -94,6 +104,10 @@ class Estimator {
   int64_t velocity_dt_ns_ = 0;
   Trajectory trajectory_;
   int reinits_ = 0;
+  PoseFn oracle_;
+  bool oracle_map_poses_ = false, oracle_track_init_ = false;
+  bool oracle_aligned_ = false;
+  SE3 T_world_gtworld_ = SE3::Identity();
   OpsLedger ops_;
 };
 

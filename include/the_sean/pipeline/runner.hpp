@@ -39,6 +39,10 @@ struct RunControl {
   uint64_t seed = 0;
   bool progress = true;                                      ///< progress lines on stderr
   std::function<void(const TickRecord&)> on_tick;            ///< called after every tick
+  /// Oracle diagnostics (Estimator::SetOracle): ground-truth T_gtworld_rectleft(t) and its uses.
+  Estimator::PoseFn oracle_pose;
+  bool oracle_map_poses = false;
+  bool oracle_track_init = false;
 };
 
 struct RunSummary {
