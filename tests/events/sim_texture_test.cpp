@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 
 #include "events/sim_test_util.hpp"
 #include "the_sean/util/error.hpp"
@@ -93,6 +94,50 @@ TEST(Texture, TrilinearSampleIsContinuousInPositionAndLevel) {
   EXPECT_LT(worst_lod, 0.05);
   // Periodic.
   EXPECT_NEAR(t.SampleLevel(10.3f, 20.7f, 0), t.SampleLevel(10.3f + t.size(), 20.7f + 2 * t.size(), 0), 1e-5);
+}
+
+TEST(Texture, SamplesAreBilinearInterpolationsOfTheLevelTablesAndSample4MatchesSample) {
+  // The levels are stored in cache-line blocks; level(k) is row-major. Bilinear interpolation
+  // of level(k) at texel centres i + 0.5 (periodic) must give SampleLevel, and Sample4 four
+  // scalar Samples bit for bit, at every level including the tiny ones (blocks smaller than 8x4).
+  TextureOptions o;
+  o.size_log2 = 6;
+  o.min_feature_px = 2.0;
+  o.edge_blur_px = 1.0;
+  o.texel_px = 0.5;
+  const Texture t = Texture::Generate(o, 11);
+  uint64_t h = 7;
+  auto uni = [&](float a, float b) {
+    h = h * 6364136223846793005ULL + 1442695040888963407ULL;
+    return a + (b - a) * static_cast<float>((h >> 40) * (1.0 / 16777216.0));
+  };
+  for (int k = 0; k < t.levels(); ++k) {
+    const std::vector<float> lk = t.level(k);
+    const int n = t.size() >> k;
+    double worst = 0.0;
+    for (int i = 0; i < 300; ++i) {
+      const float u = uni(0.0f, 3.0f * t.size()), v = uni(0.0f, 3.0f * t.size());
+      const double uu = u * std::ldexp(1.0, -k) - 0.5, vv = v * std::ldexp(1.0, -k) - 0.5;
+      const int x0 = static_cast<int>(std::floor(uu)), y0 = static_cast<int>(std::floor(vv));
+      const double fx = uu - x0, fy = vv - y0;
+      auto at = [&](int x, int y) { return lk[static_cast<std::size_t>(((y % n) + n) % n) * n + ((x % n) + n) % n]; };
+      const double ref = (1 - fy) * ((1 - fx) * at(x0, y0) + fx * at(x0 + 1, y0)) + fy * ((1 - fx) * at(x0, y0 + 1) + fx * at(x0 + 1, y0 + 1));
+      worst = std::max(worst, std::abs(ref - t.SampleLevel(u, v, k)));
+    }
+    EXPECT_LT(worst, 1e-4) << "level " << k;
+  }
+  for (int i = 0; i < 500; ++i) {
+    const v4f u = {uni(0, 500), uni(0, 500), uni(0, 500), uni(0, 500)};
+    const v4f v = {uni(0, 500), uni(0, 500), uni(0, 500), uni(0, 500)};
+    const float l0 = uni(-1.0f, 8.0f);
+    const v4f lod = i % 2 == 0 ? v4f{l0, l0, l0, l0} : v4f{uni(-1, 8), uni(-1, 8), uni(-1, 8), uni(-1, 8)};
+    const v4f s = t.Sample4(u, v, lod);
+    for (int j = 0; j < 4; ++j) {
+      const float r = t.Sample(u[j], v[j], lod[j]);
+      EXPECT_EQ(std::memcmp(&r, &s[j], 4), 0) << i << " " << j;
+      t.Prefetch(u[j], v[j], lod[j]);  // a hint only: must not fault anywhere in range
+    }
+  }
 }
 
 }  // namespace

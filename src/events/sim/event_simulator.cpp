@@ -194,6 +194,8 @@ struct EventSimulator::Impl {
   /// Flow bounds of every tile of camera c for its current twist (into fnext or fnow); returns the max.
   float Flows(Cam& c, bool next_slot) const;
   void RenderTile(int ci, int t, int64_t t_new, bool emit);
+  /// Prefetches (into L2) the per-pixel state of a tile that is about to be rendered.
+  void PrefetchTile(int ci, int t) const;
   void Noise(int ci, int64_t epoch, std::vector<uint64_t>* out) const;
   void Emit(int64_t release, const Sink& sink, bool final);
 };
@@ -398,6 +400,22 @@ void EventSimulator::Impl::MakeRenderPlanes(Cam* c) const {
   }
 }
 
+void EventSimulator::Impl::PrefetchTile(int ci, int t) const {
+  const Cam& c = cams[static_cast<std::size_t>(ci)];
+  const int xb = c.grid.x_begin(t), xe = c.grid.x_end(t), yb = c.grid.y_begin(t), ye = c.grid.y_end(t);
+  const float* f[8] = {c.xf.data(), c.yf.data(), c.fp.data(), c.leak.data(), c.lprev.data(), c.ref.data(), c.cp.data(), c.cm.data()};
+  for (int y = yb; y < ye; ++y) {
+    const std::size_t i0 = static_cast<std::size_t>(y) * c.width + xb, i1 = static_cast<std::size_t>(y) * c.width + xe - 1;
+    for (const float* a : f) {
+      for (const char* p = reinterpret_cast<const char*>(a + i0); p <= reinterpret_cast<const char*>(a + i1); p += 64) __builtin_prefetch(p, 0, 2);
+      __builtin_prefetch(a + i1, 0, 2);
+    }
+    const int64_t* tl = c.tlast.data();
+    for (const char* p = reinterpret_cast<const char*>(tl + i0); p <= reinterpret_cast<const char*>(tl + i1); p += 64) __builtin_prefetch(p, 0, 2);
+    __builtin_prefetch(tl + i1, 0, 2);
+  }
+}
+
 void EventSimulator::Impl::RenderTile(int ci, int t, int64_t t_new, bool emit) {
   Cam& c = cams[static_cast<std::size_t>(ci)];
   TileState& ts = c.tiles[static_cast<std::size_t>(t)];
@@ -432,16 +450,30 @@ void EventSimulator::Impl::RenderTile(int ci, int t, int64_t t_new, bool emit) {
   const int tw = xe - xb;
   thread_local std::vector<float> lbuf;
   lbuf.resize(static_cast<std::size_t>(tw) * (ye - yb));
-  // Pass 1: log intensity of every pixel (nearest hit, texture), four pixels of a row at a time.
+  // Pass 1: log intensity of every pixel (nearest hit, texture), four pixels of a row at a time,
+  // in two sweeps over the tile: (a) ray casting, shading constants and mip level per group of
+  // four, prefetching the texels it will read; (b) texture sampling (by then mostly from cache).
   // Every lane computes exactly what the scalar ray cast and Texture::Sample compute.
   const v4f zclip = {kZClip, kZClip, kZClip, kZClip};
   const v4f big = {1e30f, 1e30f, 1e30f, 1e30f};
   v4f zmin4 = big, lod_min4 = {min_lod, min_lod, min_lod, min_lod};
   v4i alias4 = {0, 0, 0, 0};
+  struct Group {
+    v4f bu, bv, lod, pa, pb, lk;
+    const Texture* tex[4];
+    v4i tl;
+    float* dst;
+    int nl;
+    bool same, textured, any_tex;
+  };
+  thread_local std::vector<Group> groups;
+  groups.resize(static_cast<std::size_t>((tw + 3) / 4) * (ye - yb));
+  std::size_t ng = 0;
   for (int y = yb; y < ye; ++y) {
     float* lrow = lbuf.data() + static_cast<std::size_t>(y - yb) * tw - xb;
     const std::size_t row = static_cast<std::size_t>(y) * c.width;
     for (int x = xb; x < xe; x += 4) {
+      Group& g = groups[ng++];
       const int nl = std::min(4, xe - x);
       v4f rx, ry, fp4, lk;
       if (nl == 4) {
@@ -478,7 +510,6 @@ void EventSimulator::Impl::RenderTile(int ci, int t, int64_t t_new, bool emit) {
       // Shading: plane constants per lane.
       const v4i hit = sel >= 0;
       v4f pa, pb, kfp;
-      const Texture* tex[4];
       bool same = true, textured = true, any_tex = false;
       v4i tl;  // lanes on a textured plane
       if (sel[0] >= 0 && sel[0] == sel[1] && sel[0] == sel[2] && sel[0] == sel[3]) {  // one plane
@@ -486,7 +517,7 @@ void EventSimulator::Impl::RenderTile(int ci, int t, int64_t t_new, bool emit) {
         pa = v4f{p.a, p.a, p.a, p.a};
         pb = v4f{p.b, p.b, p.b, p.b};
         kfp = v4f{p.kfp, p.kfp, p.kfp, p.kfp};
-        tex[0] = tex[1] = tex[2] = tex[3] = p.tex;
+        g.tex[0] = g.tex[1] = g.tex[2] = g.tex[3] = p.tex;
         textured = any_tex = p.tex != nullptr;
         const int32_t m = textured ? -1 : 0;
         tl = v4i{m, m, m, m};
@@ -496,35 +527,55 @@ void EventSimulator::Impl::RenderTile(int ci, int t, int64_t t_new, bool emit) {
           pa[j] = p != nullptr ? p->a : 0.0f;
           pb[j] = p != nullptr ? p->b : sky;
           kfp[j] = p != nullptr ? p->kfp : 1.0f;
-          tex[j] = p != nullptr ? p->tex : nullptr;
-          tl[j] = tex[j] != nullptr ? -1 : 0;
-          same = same && tex[j] == tex[0];
-          textured = textured && tex[j] != nullptr;
-          any_tex = any_tex || tex[j] != nullptr;
+          g.tex[j] = p != nullptr ? p->tex : nullptr;
+          tl[j] = g.tex[j] != nullptr ? -1 : 0;
+          same = same && g.tex[j] == g.tex[0];
+          textured = textured && g.tex[j] != nullptr;
+          any_tex = any_tex || g.tex[j] != nullptr;
         }
       }
       const v4i lane_ok = v4i{0, 1, 2, 3} < nl;
       zmin4 = (hit & lane_ok) ? (bz < zmin4 ? bz : zmin4) : zmin4;
-      v4f L = pb;
+      g.pa = pa;
+      g.pb = pb;
+      g.lk = lk;
+      g.tl = tl;
+      g.dst = lrow + x;
+      g.nl = nl;
+      g.same = same;
+      g.textured = textured;
+      g.any_tex = any_tex;
       if (any_tex) {
         const v4f lod = FastLog2v(kfp * fp4 / (bd * bd));
         const v4i counted = tl & lane_ok;
         lod_min4 = counted ? (lod < lod_min4 ? lod : lod_min4) : lod_min4;
         alias4 -= counted & (lod < alias_lod);
-        v4f sample;
-        if (same && textured) {
-          sample = tex[0]->Sample4(bu, bv, lod);
-        } else {
-          for (int j = 0; j < 4; ++j) sample[j] = tex[j] != nullptr ? tex[j]->Sample(bu[j], bv[j], lod[j]) : 0.0f;
+        g.bu = bu;
+        g.bv = bv;
+        g.lod = lod;
+        for (int j = 0; j < 4; ++j) {
+          if (g.tex[j] != nullptr) g.tex[j]->Prefetch(bu[j], bv[j], lod[j]);
         }
-        L = tl ? pb + pa * sample : pb;
       }
-      const v4f out = L + lk * leak_t;
-      if (nl == 4) {
-        std::memcpy(lrow + x, &out, 16);
+    }
+  }
+  for (std::size_t gi = 0; gi < ng; ++gi) {
+    const Group& g = groups[gi];
+    v4f L = g.pb;
+    if (g.any_tex) {
+      v4f sample;
+      if (g.same && g.textured) {
+        sample = g.tex[0]->Sample4(g.bu, g.bv, g.lod);
       } else {
-        for (int j = 0; j < nl; ++j) lrow[x + j] = out[j];
+        for (int j = 0; j < 4; ++j) sample[j] = g.tex[j] != nullptr ? g.tex[j]->Sample(g.bu[j], g.bv[j], g.lod[j]) : 0.0f;
       }
+      L = g.tl ? g.pb + g.pa * sample : g.pb;
+    }
+    const v4f out = L + g.lk * leak_t;
+    if (g.nl == 4) {
+      std::memcpy(g.dst, &out, 16);
+    } else {
+      for (int j = 0; j < g.nl; ++j) g.dst[j] = out[j];
     }
   }
   float zmin = std::min(std::min(zmin4[0], zmin4[1]), std::min(zmin4[2], zmin4[3]));
@@ -728,7 +779,10 @@ void EventSimulator::Run(int64_t t0_ns, int64_t t1_ns, const Sink& sink, const P
     const std::size_t n = m.work.size();
     const int nt = std::min<int>(m.pool.num_threads(), static_cast<int>(std::max<std::size_t>(1, n)));
     m.pool.ParallelForRange(static_cast<std::size_t>(nt), [&](std::size_t, std::size_t, int) {
-      for (std::size_t k = next++; k < n; k = next++) m.RenderTile(m.work[k].first, m.work[k].second, t_new, emit);
+      for (std::size_t k = next++; k < n; k = next++) {
+        if (k + 1 < n) m.PrefetchTile(m.work[k + 1].first, m.work[k + 1].second);  // likely this thread's next
+        m.RenderTile(m.work[k].first, m.work[k].second, t_new, emit);
+      }
     });
     m.stats.tile_renders += static_cast<int64_t>(n);
   };

@@ -187,9 +187,21 @@ void CameraPlanes(const Scene& scene, const SE3& T_world_cam, double z_clip, dou
     }
     out->push_back(p);
   }
-  std::sort(out->begin(), out->end(), [](const CameraPlane<Real>& a, const CameraPlane<Real>& b) {
-    return a.zmin < b.zmin || (a.zmin == b.zmin && a.plane < b.plane);
+  // Sorted by (zmin, plane) (a total order, so the same as sorting the planes themselves), through
+  // keys: the planes are large.
+  thread_local std::vector<std::pair<Real, int32_t>> keys;
+  thread_local std::vector<CameraPlane<Real>> tmp;
+  keys.clear();
+  for (std::size_t i = 0; i < out->size(); ++i) keys.emplace_back((*out)[i].zmin, static_cast<int32_t>(i));
+  std::sort(keys.begin(), keys.end(), [&](const std::pair<Real, int32_t>& a, const std::pair<Real, int32_t>& b) {
+    return a.first < b.first || (a.first == b.first && (*out)[a.second].plane < (*out)[b.second].plane);
   });
+  tmp.swap(*out);
+  out->clear();
+  for (const auto& k : keys) {
+    out->push_back(tmp[static_cast<std::size_t>(k.second)]);
+    PrepareEdges(&out->back());
+  }
 }
 
 template void CameraPlanes<float>(const Scene&, const SE3&, double, double, double, double, double,

@@ -183,7 +183,9 @@ void Texture::Index() {
   lv_.clear();
   for (std::size_t k = 0; k < levels_.size(); ++k) {
     const int nk = n_ >> k;
-    lv_.push_back(Level{levels_[k].data(), nk, nk - 1, static_cast<float>(std::ldexp(1.0, -static_cast<int>(k))), log2n_ - static_cast<int>(k)});
+    const int lk = log2n_ - static_cast<int>(k);
+    lv_.push_back(Level{levels_[k].data(), nk, nk - 1, static_cast<float>(std::ldexp(1.0, -static_cast<int>(k))), lk,
+                        std::min(lk, kBlockLog2W), std::min(lk, kBlockLog2H)});
   }
   top_ = static_cast<float>(levels_.size()) - 1.0f;
   mean_ = levels_.empty() ? 0.0f : lo_ + step_ * static_cast<float>(levels_.back()[0]);
@@ -191,8 +193,11 @@ void Texture::Index() {
 
 std::vector<float> Texture::level(int k) const {
   const auto& q = levels_[static_cast<std::size_t>(k)];
+  const int lk = log2n_ - k, nk = 1 << lk;
   std::vector<float> out(q.size());
-  for (std::size_t i = 0; i < q.size(); ++i) out[i] = lo_ + step_ * static_cast<float>(q[i]);
+  for (int y = 0; y < nk; ++y) {
+    for (int x = 0; x < nk; ++x) out[static_cast<std::size_t>(y) * nk + x] = lo_ + step_ * static_cast<float>(q[static_cast<std::size_t>(Offset(lk, x, y))]);
+  }
   return out;
 }
 
@@ -220,10 +225,15 @@ void Texture::BuildPyramid(std::vector<float> linear, ThreadPool* pool) {
   }
   lo_ = lo;
   step_ = hi > lo ? (hi - lo) / 65535.0f : 1.0f;
-  for (const auto& l : logs) {
+  for (std::size_t k = 0; k < logs.size(); ++k) {
+    const auto& l = logs[k];
+    const int lk = log2n_ - static_cast<int>(k), nk = 1 << lk;
     std::vector<uint16_t, HugePageAllocator<uint16_t>> q(l.size());
-    for (std::size_t i = 0; i < l.size(); ++i) {
-      q[i] = static_cast<uint16_t>(std::clamp(std::lround((l[i] - lo_) / step_), 0L, 65535L));
+    for (int y = 0; y < nk; ++y) {
+      for (int x = 0; x < nk; ++x) {
+        const float v = l[static_cast<std::size_t>(y) * nk + x];
+        q[static_cast<std::size_t>(Offset(lk, x, y))] = static_cast<uint16_t>(std::clamp(std::lround((v - lo_) / step_), 0L, 65535L));
+      }
     }
     levels_.push_back(std::move(q));
   }

@@ -749,7 +749,20 @@ TwinEstimate EstimateTwin(const TwinOptions& options) {
   const double per_cam = pixels * e.duration_s *
                              (r.mean_flow_gradient / (options.texture.texel_px * c) + sensor.shot_noise_hz + sensor.leak_hz) +
                          sensor.hot_pixels * 0.5 * (sensor.hot_pixel_hz_min + sensor.hot_pixel_hz_max) * e.duration_s;
-  e.expected_events = 2.0 * per_cam;
+  e.raw_expected_events = 2.0 * per_cam;
+  // The survey's "log-intensity change / threshold" counts every texture ripple, but a pixel only
+  // fires when the change since its last event reaches the threshold, so sub-threshold ripples
+  // (small low-contrast features, C = 0.25 in RPG) give fewer events. Empirical factor per
+  // dataset family: geometric mean of measured / raw over the full-length twins of seed 1 on disk
+  // on 2026-12-15 (counts of `the_sean_bench info`, /work/tw/full; results/twins/README.md):
+  // RPG box/monitor/bin/desk 0.441 0.326 0.359 0.405, MVSEC 1/2/3 0.502 0.555 0.527, DSEC 04a/b/e
+  // 0.594 0.737 0.466. Residual over those twins: -21 % .. +25 %.
+  switch (s.preset->format) {
+    case TwinFormat::kRpg: e.calibration = 0.380; break;
+    case TwinFormat::kMvsec: e.calibration = 0.528; break;
+    case TwinFormat::kDsec: e.calibration = 0.589; break;
+  }
+  e.expected_events = e.calibration * e.raw_expected_events;
   return e;
 }
 

@@ -30,7 +30,7 @@ struct HugePageAllocator {
       p = std::aligned_alloc(kHuge, rounded);
       if (p != nullptr) ::madvise(p, rounded, MADV_HUGEPAGE);
     } else {
-      p = std::malloc(bytes > 0 ? bytes : 1);
+      p = std::aligned_alloc(64, bytes > 0 ? (bytes + 63) / 64 * 64 : 64);  // cache-line aligned
     }
     if (p == nullptr) throw std::bad_alloc();
     return static_cast<T*>(p);

@@ -73,7 +73,31 @@ struct CameraPlane {
   int32_t plane;             ///< index in Scene::planes
   int32_t npoly;             ///< vertices of the projected (clipped, convex) polygon, 0 = use the box only
   float px[8], py[8];        ///< the polygon, counter-clockwise
+  // Per edge k (px[k] -> px[k+1]), precomputed for TileCandidates: edge vector, reference vertex
+  // (the endpoint nearer the origin) and the separation margin.
+  float ex[8], ey[8], rx[8], ry[8];
+  double margin[8];
 };
+
+/// Fills the per-edge culling data of p from its polygon (CameraPlanes does this).
+template <typename Real>
+inline void PrepareEdges(CameraPlane<Real>* p) {
+  for (int k = 0; k < p->npoly; ++k) {
+    const int k1 = k + 1 == p->npoly ? 0 : k + 1;
+    const float ex = p->px[k1] - p->px[k], ey = p->py[k1] - p->py[k];
+    // Reference: the edge's endpoint nearer the origin (clipped polygons have far vertices with
+    // large float rounding); margin: float rounding of the vertices, ~0.05 px at DAVIS/Prophesee
+    // focal lengths.
+    const bool ka = std::abs(p->px[k]) + std::abs(p->py[k]) <= std::abs(p->px[k1]) + std::abs(p->py[k1]);
+    const float rx = ka ? p->px[k] : p->px[k1], ry = ka ? p->py[k] : p->py[k1];
+    p->ex[k] = ex;
+    p->ey[k] = ey;
+    p->rx[k] = rx;
+    p->ry[k] = ry;
+    p->margin[k] = (1e-4 + 1e-6 * (std::abs(static_cast<double>(rx)) + std::abs(static_cast<double>(ry)))) *
+                   std::hypot(static_cast<double>(ex), static_cast<double>(ey));
+  }
+}
 
 /// Square tiles of a ray table with the bounding box of their rays (culling, scheduling).
 struct TileGrid {
@@ -100,16 +124,10 @@ void TileCandidates(const std::vector<CameraPlane<Real>>& planes, const TileGrid
     // Separating axis test with the polygon's edges (the box axes were tested above).
     bool separated = false;
     for (int k = 0; k < p.npoly && !separated; ++k) {
-      const int k1 = k + 1 == p.npoly ? 0 : k + 1;
-      const double ex = p.px[k1] - p.px[k], ey = p.py[k1] - p.py[k];
-      // Outward normal of a counter-clockwise polygon: (ey, -ex). Reference: the edge's endpoint
-      // nearer the origin (clipped polygons have far vertices with large float rounding); margin:
-      // float rounding of the vertices, ~0.05 px at DAVIS/Prophesee focal lengths.
-      const bool ka = std::abs(p.px[k]) + std::abs(p.py[k]) <= std::abs(p.px[k1]) + std::abs(p.py[k1]);
-      const double rx = ka ? p.px[k] : p.px[k1], ry = ka ? p.py[k] : p.py[k1];
-      const double margin = (1e-4 + 1e-6 * (std::abs(rx) + std::abs(ry))) * std::hypot(ex, ey);
+      // Outward normal of a counter-clockwise polygon: (ey, -ex).
+      const double ex = p.ex[k], ey = p.ey[k], rx = p.rx[k], ry = p.ry[k];
       const double cx = ey > 0 ? x0 : x1, cy = ex > 0 ? y1 : y0;  // box corner furthest inside
-      separated = ey * (cx - rx) - ex * (cy - ry) > margin;
+      separated = ey * (cx - rx) - ex * (cy - ry) > p.margin[k];
     }
     if (!separated) out->push_back(static_cast<int32_t>(i));
   }

@@ -117,6 +117,20 @@ class Texture {
     return s0 + 2.0f * (f - 0.25f) * (s1 - s0);
   }
 
+  /// Prefetches (into L2) the texels that Sample(u, v, lod) reads (a hint: no effect on values).
+  void Prefetch(float u, float v, float lod) const {
+    if (!(lod > 0.0f)) return PrefetchLevel(lv_[0], u, v);
+    if (lod >= top_) return;
+    int k = static_cast<int>(lod);
+    const float f = lod - static_cast<float>(k);
+    if (f >= 0.75f) ++k;
+    const Level& a = lv_[static_cast<std::size_t>(k)];
+    PrefetchLevel(a, u * a.scale, v * a.scale);
+    if (f <= 0.25f || f >= 0.75f) return;
+    const Level& b = lv_[static_cast<std::size_t>(k) + 1];
+    PrefetchLevel(b, u * b.scale, v * b.scale);
+  }
+
   /// Sample() of four points at once (bit-identical to four scalar calls).
   v4f Sample4(v4f u, v4f v, v4f lod) const {
     const v4f zero = {0, 0, 0, 0};
@@ -146,25 +160,46 @@ class Texture {
   double MeanGradient(int k) const;
 
  private:
+  // Storage order of a level: blocks of kBlockW x kBlockH texels (64 bytes, one cache line),
+  // blocks row-major, so that a bilinear footprint and the texels of neighbouring pixels share
+  // cache lines whatever the texture's orientation in the image (values are unaffected).
+  static constexpr int kBlockLog2W = 3, kBlockLog2H = 2;
   struct Level {
     const uint16_t* data;
     int n;        // texels per side
     int mask;     // n - 1
     float scale;  // level-0 texel units -> level texels
     int log2n;
+    int bw, bh;   // log2 of the block's width and height (smaller for tiny levels)
+    // Offset of texel (x, y) (both in [0, n)) = XOff(x) + YOff(y).
+    int XOff(int x) const { return ((x >> bw) << (bw + bh)) | (x & ((1 << bw) - 1)); }
+    int YOff(int y) const { return ((y >> bh) << (log2n + bh)) | ((y & ((1 << bh) - 1)) << bw); }
   };
+  static int Offset(int log2n, int x, int y) {
+    const int bw = log2n < kBlockLog2W ? log2n : kBlockLog2W, bh = log2n < kBlockLog2H ? log2n : kBlockLog2H;
+    return (((x >> bw) << (bw + bh)) | (x & ((1 << bw) - 1))) + (((y >> bh) << (log2n + bh)) | ((y & ((1 << bh) - 1)) << bw));
+  }
   /// (uu, vv) in level texels, >= 0; texel centres at i + 0.5.
   float Bilinear(const Level& l, float uu, float vv) const {
     uu += 0.5f;  // = uu - 0.5 + 1: positive, so truncation is floor
     vv += 0.5f;
     const int xi = static_cast<int>(uu), yi = static_cast<int>(vv);
     const float fx = uu - static_cast<float>(xi), fy = vv - static_cast<float>(yi);
-    const int x0 = (xi - 1) & l.mask, x1 = xi & l.mask;
-    const int r0 = ((yi - 1) & l.mask) * l.n, r1 = (yi & l.mask) * l.n;
+    const int x0 = l.XOff((xi - 1) & l.mask), x1 = l.XOff(xi & l.mask);
+    const int r0 = l.YOff((yi - 1) & l.mask), r1 = l.YOff(yi & l.mask);
     const uint16_t* t = l.data;
     const float a = t[r0 + x0], b = t[r0 + x1], c = t[r1 + x0], d = t[r1 + x1];
     const float top = a + fx * (b - a), bot = c + fx * (d - c);
     return lo_ + step_ * (top + fy * (bot - top));
+  }
+  void PrefetchLevel(const Level& l, float uu, float vv) const {
+    uu += 0.5f;
+    vv += 0.5f;
+    const int xi = static_cast<int>(uu), yi = static_cast<int>(vv);
+    const int x0 = l.XOff((xi - 1) & l.mask), x1 = l.XOff(xi & l.mask);
+    const int r0 = l.YOff((yi - 1) & l.mask), r1 = l.YOff(yi & l.mask);
+    __builtin_prefetch(l.data + r0 + x0, 0, 2);
+    __builtin_prefetch(l.data + r1 + x1, 0, 2);
   }
   __attribute__((always_inline)) v4f Bilinear4(v4i k, v4f u, v4f v) const {
     if (k[0] != k[1] || k[0] != k[2] || k[0] != k[3]) {  // lanes on different levels: one by one
@@ -181,22 +216,20 @@ class Texture {
     vv += 0.5f;
     const v4i xi = __builtin_convertvector(uu, v4i), yi = __builtin_convertvector(vv, v4i);
     const v4f fx = uu - __builtin_convertvector(xi, v4f), fy = vv - __builtin_convertvector(yi, v4f);
-    const v4i x0 = (xi - 1) & l.mask, x1 = xi & l.mask;
-    const v4i r0 = ((yi - 1) & l.mask) << l.log2n, r1 = (yi & l.mask) << l.log2n;
-    alignas(16) int32_t idx[16];
+    const v4i xa = (xi - 1) & l.mask, xb = xi & l.mask, ya = (yi - 1) & l.mask, yb = yi & l.mask;
+    const int bwm = (1 << l.bw) - 1, bhm = (1 << l.bh) - 1;
+    const v4i x0 = ((xa >> l.bw) << (l.bw + l.bh)) | (xa & bwm), x1 = ((xb >> l.bw) << (l.bw + l.bh)) | (xb & bwm);
+    const v4i r0 = ((ya >> l.bh) << (l.log2n + l.bh)) | ((ya & bhm) << l.bw);
+    const v4i r1 = ((yb >> l.bh) << (l.log2n + l.bh)) | ((yb & bhm) << l.bw);
     const v4i i00 = r0 + x0, i01 = r0 + x1, i10 = r1 + x0, i11 = r1 + x1;
-    std::memcpy(idx, &i00, 16);
-    std::memcpy(idx + 4, &i01, 16);
-    std::memcpy(idx + 8, &i10, 16);
-    std::memcpy(idx + 12, &i11, 16);
-    alignas(16) float val[16];
     const uint16_t* t = l.data;
-    for (int j = 0; j < 16; ++j) val[j] = t[idx[j]];
-    v4f a, b, c, d;
-    std::memcpy(&a, val, 16);
-    std::memcpy(&b, val + 4, 16);
-    std::memcpy(&c, val + 8, 16);
-    std::memcpy(&d, val + 12, 16);
+    // Gathered as integer vectors (no float stores reloaded as a vector: no store-forwarding stall).
+    const v4i ia = {t[i00[0]], t[i00[1]], t[i00[2]], t[i00[3]]};
+    const v4i ib = {t[i01[0]], t[i01[1]], t[i01[2]], t[i01[3]]};
+    const v4i ic = {t[i10[0]], t[i10[1]], t[i10[2]], t[i10[3]]};
+    const v4i id = {t[i11[0]], t[i11[1]], t[i11[2]], t[i11[3]]};
+    const v4f a = __builtin_convertvector(ia, v4f), b = __builtin_convertvector(ib, v4f);
+    const v4f c = __builtin_convertvector(ic, v4f), d = __builtin_convertvector(id, v4f);
     const v4f top = a + fx * (b - a), bot = c + fx * (d - c);
     return lo_ + step_ * (top + fy * (bot - top));
   }

@@ -150,7 +150,9 @@ struct TwinEstimate {
   int width = 0, height = 0;
   double duration_s = 0;
   double mean_flow_px_s = 0;      ///< mean image speed over pixels and time
-  double expected_events = 0;     ///< both cameras
+  double expected_events = 0;     ///< both cameras (raw_expected_events x calibration)
+  double raw_expected_events = 0; ///< survey estimate: mean flow x texture gradient / threshold
+  double calibration = 1.0;       ///< measured / raw of the dataset family's full-length twins
 };
 TwinEstimate EstimateTwin(const TwinOptions& options);
 
