@@ -129,7 +129,7 @@ SeanAgentDecision SeanAgent::Greedy(const SeanState& state) const {
 SeanAgentDecision SeanAgent::Decide(std::shared_ptr<const SeanState> state, bool force_on) {
   TSB_ASSERT(state != nullptr && state->counts != nullptr);
   if (pending_s_ && pending_has_reward_) {
-    replay_.Push(SeanTransition{pending_s_, state, pending_action_, pending_reward_});
+    replay_.Push(SeanTransition{pending_s_, state, pending_action_, pending_reward_, pending_reward_off_});
   }
   pending_s_.reset();
   pending_has_reward_ = false;
@@ -146,8 +146,9 @@ SeanAgentDecision SeanAgent::Decide(std::shared_ptr<const SeanState> state, bool
   SeanAgentDecision d;
   d.q_off = eval_.q[0];
   d.q_on = eval_.q[1];
-  d.epsilon = epsilon();  // k = decisions before this one (or training steps so far)
+  d.epsilon = epsilon();  // k = decisions (or training steps, or network steps) before this one
   ++decisions_;
+  network_steps_ += state->counts->steps;
   const double u = rng_.Uniform();
   const bool coin = rng_.Uniform() < 0.5;
   if (force_on) {
@@ -164,11 +165,12 @@ SeanAgentDecision SeanAgent::Decide(std::shared_ptr<const SeanState> state, bool
   return d;
 }
 
-void SeanAgent::Reward(double reward, bool executed_on) {
+void SeanAgent::Reward(double reward, bool executed_on, double reward_off) {
   if (!pending_s_) return;
   TSB_ENSURE(std::isfinite(reward), InternalError, "SEAN: non-finite reward {}", reward);
   pending_action_ = executed_on ? 1 : 0;
   pending_reward_ = reward;
+  pending_reward_off_ = (learn_.off_counterfactual && executed_on && std::isfinite(reward_off)) ? reward_off : kNaN;
   pending_has_reward_ = true;
 }
 
@@ -211,6 +213,14 @@ double SeanAgent::ForwardBatch(const std::vector<int>& indices, SeanGrad* grad) 
     loss += weight * SeanLoss(learn_, eval_.q[t.action] - y, &dl);
     std::array<double, 2> dq{0.0, 0.0};
     dq[t.action] = dl;
+    if (t.action == 1 && std::isfinite(t.reward_off)) {
+      // counterfactual OFF target with the same bootstrap term (exact for discount 0, where the
+      // next state does not depend on the action)
+      const double y_off = y - learn_.reward_scale * (t.reward - t.reward_off);
+      double dl_off = 0.0;
+      loss += weight * SeanLoss(learn_, eval_.q[0] - y_off, &dl_off);
+      dq[0] = dl_off;
+    }
     batch_dv_.resize(batch_dv_.size() + static_cast<std::size_t>(m));
     double* dv = batch_dv_.data() + batch_dv_.size() - m;
     online_->BackwardHead(eval_, dq, weight, grad, dv);

@@ -21,7 +21,8 @@ const EnumNames<SeanEpsilonDecay>& SeanEpsilonDecayNames() {
 }
 const EnumNames<SeanEpsilonClock>& SeanEpsilonClockNames() {
   static const EnumNames<SeanEpsilonClock> n = {{SeanEpsilonClock::kDecision, "decision"},
-                                                {SeanEpsilonClock::kTrainingStep, "training_step"}};
+                                                {SeanEpsilonClock::kTrainingStep, "training_step"},
+                                                {SeanEpsilonClock::kNetworkStep, "network_step"}};
   return n;
 }
 const EnumNames<SeanIdleDecay>& SeanIdleDecayNames() {

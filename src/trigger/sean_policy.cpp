@@ -100,8 +100,9 @@ TickLearning SeanPolicy::Observe(const TickInput& in, const TriggerDecision&, co
   TickLearning l;
   if (map_ && map_tick_ >= 0 && map_tick_ == in.tick_index) {
     const bool executed = outcome.mapped;
+    const double r_off = map_reward_.OffReward(map_init_phase_, in.n_active_window);
     const double r = map_reward_.Compute(map_init_phase_, executed, outcome, in.n_active_window);
-    map_->Reward(r, executed);
+    map_->Reward(r, executed, r_off);
     l.reward_map = r;
     l.loss_map = map_->last_loss();
     idle_map_ = executed ? 0 : idle_map_ + 1;
@@ -109,8 +110,9 @@ TickLearning SeanPolicy::Observe(const TickInput& in, const TriggerDecision&, co
   }
   if (track_ && track_tick_ >= 0 && track_tick_ == in.tick_index) {
     const bool executed = outcome.tracked;
+    const double r_off = track_reward_.OffReward(in.n_active_window);
     const double r = track_reward_.Compute(executed, outcome, in.n_active_window);
-    track_->Reward(r, executed);
+    track_->Reward(r, executed, r_off);
     l.reward_track = r;
     l.loss_track = track_->last_loss();
     idle_track_ = executed ? 0 : idle_track_ + 1;

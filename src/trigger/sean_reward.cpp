@@ -63,6 +63,18 @@ double SeanMapReward::Compute(bool init_phase, bool executed, const TickOutcome&
   return IdleFactor(o_, o_.gamma_map, idle_) * last - o_.lambda_e * e + o_.r_idle_map;
 }
 
+double SeanMapReward::OffReward(bool init_phase, int64_t n_e) const {
+  if (init_phase) return -o_.alpha;
+  double e = static_cast<double>(n_e);
+  if (o_.normalize) {
+    RunningMean ne = ne_;
+    ne.Add(e);
+    e = ne.Normalize(e);
+  }
+  const double last = o_.normalize ? bm_.Normalize(bm_last_) : bm_last_;
+  return IdleFactor(o_, o_.gamma_map, idle_ + 1) * last - o_.lambda_e * e + o_.r_idle_map;
+}
+
 SeanTrackReward::SeanTrackReward(const SeanRewardOptions& options)
     : o_(options), ne_(options.norm_rate), it_(options.norm_rate) {}
 
@@ -91,6 +103,17 @@ double SeanTrackReward::Compute(bool executed, const TickOutcome& out, int64_t n
   ++idle_;
   const double last = o_.normalize ? it_.Normalize(i_last_) : i_last_;
   return IdleFactor(o_, o_.gamma_track, idle_) * last - o_.lambda_e * e + o_.r_idle_track;
+}
+
+double SeanTrackReward::OffReward(int64_t n_e) const {
+  double e = static_cast<double>(n_e);
+  if (o_.normalize) {
+    RunningMean ne = ne_;
+    ne.Add(e);
+    e = ne.Normalize(e);
+  }
+  const double last = o_.normalize ? it_.Normalize(i_last_) : i_last_;
+  return IdleFactor(o_, o_.gamma_track, idle_ + 1) * last - o_.lambda_e * e + o_.r_idle_track;
 }
 
 }  // namespace the_sean

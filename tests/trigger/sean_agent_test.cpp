@@ -155,6 +155,17 @@ TEST(SeanSchedule, AgentEpsilonDecaysPerTrainingStep) {
     EXPECT_NEAR(d.epsilon, 0.8 - 0.001 * (k / 3), 1e-12);
     per_step.Reward(1.0, d.on);
   }
+  // network_step clock: k = 1 ms network steps of the decisions so far (10 per decision here)
+  lo.epsilon_clock = SeanEpsilonClock::kNetworkStep;
+  SeanAgent per_net(no, lo, 64, 48, 1);
+  for (int k = 0; k < 12; ++k) {
+    stream.Next(&ev, &t);
+    const auto d =
+        per_net.Decide(per_net.MakeState(std::make_shared<SeanCounts>(per_net.network().Count(ev, 0, ev.size(), t, 10))));
+    EXPECT_NEAR(d.epsilon, 0.8 - 0.001 * 10 * k, 1e-12);
+    EXPECT_EQ(per_net.network_steps(), 10 * (k + 1));
+    per_net.Reward(1.0, d.on);
+  }
 }
 
 TEST(SeanSchedule, EpsilonGreedyExploresWithProbabilityEpsilon) {
@@ -424,6 +435,38 @@ TEST(SeanAgent, LearnsRateToyWithinFewHundredSteps) {
     EXPECT_GE(r.greedy_accuracy, 0.95) << "seed " << seed;
     EXPECT_GT(r.q_gap_high, 0.0);
     EXPECT_LT(r.q_gap_low, 0.0);
+  }
+}
+
+TEST(SeanAgent, CounterfactualOffRewardTrainsQOffWithoutOffActions) {
+  // Every action is a forced ON with reward 1; the counterfactual OFF reward is 3. With
+  // off_counterfactual the agent learns Q_OFF > Q_ON although OFF was never executed; without it
+  // Q_OFF's own head is never trained and ON (target q_zero + 4) keeps winning.
+  SeanNetworkOptions no;
+  SeanLearnOptions lo;
+  lo.train_every_ticks = 1;
+  for (bool cf : {false, true}) {
+    lo.off_counterfactual = cf;
+    SeanAgent agent(no, lo, 64, 48, 3);
+    ToyRateStream stream(5, 64, 48, 80, 20);
+    EventArray ev;
+    int64_t t = 0;
+    double q_off0 = 0.0;
+    std::shared_ptr<const SeanState> s;
+    for (int k = 0; k < 200; ++k) {
+      stream.Next(&ev, &t);
+      s = agent.MakeState(std::make_shared<SeanCounts>(agent.network().Count(ev, 0, ev.size(), t, 10)));
+      if (k == 0) q_off0 = agent.Greedy(*s).q_off;
+      agent.Decide(s, /*force_on=*/true);
+      agent.Reward(1.0, true, 3.0);
+    }
+    const SeanAgentDecision g = agent.Greedy(*s);
+    if (cf) {
+      EXPECT_GT(g.q_off, g.q_on + 1.0);
+      EXPECT_FALSE(g.on);
+    } else {
+      EXPECT_TRUE(g.on) << "Q_ON " << g.q_on << " Q_OFF " << g.q_off << " (initially " << q_off0 << ")";
+    }
   }
 }
 

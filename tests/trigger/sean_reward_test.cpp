@@ -86,6 +86,34 @@ TEST(SeanReward, TrackingReward) {
   EXPECT_DOUBLE_EQ(r.Compute(false, TickOutcome{}, 0), 0.6);
 }
 
+TEST(SeanReward, OffRewardIsComputeOffWithoutSideEffects) {
+  for (bool normalize : {false, true}) {
+    for (SeanIdleDecay decay : {SeanIdleDecay::kOnce, SeanIdleDecay::kPerTick}) {
+      SeanRewardOptions o = RawOptions();
+      o.normalize = normalize;
+      o.idle_decay = decay;
+      SeanMapReward m(o), m2(o);
+      SeanTrackReward tr(o), tr2(o);
+      EXPECT_DOUBLE_EQ(m.OffReward(true, 500), -3.0);
+      const int n_e[] = {1000, 700, 1300, 900, 400};
+      const int n_bm[] = {200, 0, 150, 300, 0};
+      for (int k = 0; k < 5; ++k) {
+        // the counterfactual OFF equals what an OFF would have given at this tick
+        const double off = m.OffReward(false, n_e[k]);
+        SeanMapReward copy = m;
+        EXPECT_DOUBLE_EQ(copy.Compute(false, false, TickOutcome{}, n_e[k]), off) << k;
+        const double t_off = tr.OffReward(n_e[k]);
+        SeanTrackReward t_copy = tr;
+        EXPECT_DOUBLE_EQ(t_copy.Compute(false, TickOutcome{}, n_e[k]), t_off) << k;
+        // and OffReward changes nothing: m and m2 (never asked) give the same rewards
+        const bool on = (k % 2 == 0);
+        EXPECT_DOUBLE_EQ(m.Compute(false, on, Map(n_bm[k]), n_e[k]), m2.Compute(false, on, Map(n_bm[k]), n_e[k]));
+        EXPECT_DOUBLE_EQ(tr.Compute(on, Track(1.0 + k), n_e[k]), tr2.Compute(on, Track(1.0 + k), n_e[k]));
+      }
+    }
+  }
+}
+
 TEST(SeanReward, RunningMeanIsBiasCorrected) {
   RunningMean m(0.1);
   EXPECT_TRUE(m.empty());

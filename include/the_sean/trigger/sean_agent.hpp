@@ -20,6 +20,7 @@
 /// Everything is deterministic given the seed (util/rng.hpp Rng).
 
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -33,6 +34,10 @@ struct SeanTransition {
   std::shared_ptr<const SeanState> s, s_next;
   int action = 0;         ///< 1 = ON (trigger), 0 = OFF, as executed
   double reward = 0.0;    ///< r as given to Reward() (before the affine map)
+  /// Counterfactual OFF reward of an executed ON (learning.off_counterfactual), NaN if none: the
+  /// paper's OFF rewards (gamma N(t_last) - lambda_e N_e + R_idle, -alpha) need no estimator run, so
+  /// they are known on ON ticks too; Q_OFF(s) is then also regressed on it.
+  double reward_off = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Ring buffer of transitions (oldest overwritten).
@@ -79,7 +84,9 @@ class SeanAgent {
   /// See the file comment. `force_on` overrides the choice (recorded as not explored).
   SeanAgentDecision Decide(std::shared_ptr<const SeanState> state, bool force_on = false);
   /// Reward of the last decision; `executed_on` is the action the estimator actually executed.
-  void Reward(double reward, bool executed_on);
+  /// `reward_off`: the counterfactual OFF reward of an executed ON (used iff finite and
+  /// learning.off_counterfactual).
+  void Reward(double reward, bool executed_on, double reward_off = std::numeric_limits<double>::quiet_NaN());
   /// Greedy evaluation without side effects on learning (no pending transition, no RNG draw).
   SeanAgentDecision Greedy(const SeanState& state) const;
 
@@ -99,8 +106,15 @@ class SeanAgent {
   /// Exploration rate of the next decision: k = decisions so far or training steps so far
   /// (learning.epsilon_clock).
   double epsilon() const {
-    return SeanEpsilon(learn_, learn_.epsilon_clock == SeanEpsilonClock::kDecision ? decisions_ : train_steps_);
+    switch (learn_.epsilon_clock) {
+      case SeanEpsilonClock::kDecision: return SeanEpsilon(learn_, decisions_);
+      case SeanEpsilonClock::kTrainingStep: return SeanEpsilon(learn_, train_steps_);
+      case SeanEpsilonClock::kNetworkStep: break;
+    }
+    return SeanEpsilon(learn_, network_steps_);
   }
+  /// Network time steps (SeanCounts::steps) of the decisions so far.
+  int64_t network_steps() const { return network_steps_; }
   int64_t decisions() const { return decisions_; }
   /// Loss of the training step run by the last Decide (NaN if it did not train).
   double last_loss() const { return last_loss_; }
@@ -121,12 +135,14 @@ class SeanAgent {
   Rng rng_;
   int64_t train_steps_ = 0;
   int64_t decisions_ = 0;
+  int64_t network_steps_ = 0;
   double last_loss_;
   double last_forward_ops_ = 0.0, last_train_ops_ = 0.0;
   // pending transition
   std::shared_ptr<const SeanState> pending_s_;
   int pending_action_ = 0;
   double pending_reward_ = 0.0;
+  double pending_reward_off_ = std::numeric_limits<double>::quiet_NaN();
   bool pending_has_reward_ = false;
   // scratch
   SeanGrad grad_;

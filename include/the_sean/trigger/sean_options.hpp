@@ -34,8 +34,13 @@ const EnumNames<SeanEpsilonDecay>& SeanEpsilonDecayNames();  // linear|multiplic
 /// "0.001 over every training time-step" is both; with train_every_ticks > 1 (the cost knob) the
 /// decision clock keeps the paper's exploration length in time (0.8 -> 0.01 in 790 decisions,
 /// 7.9 s of events), the training_step clock would stretch it train_every_ticks times.
-enum class SeanEpsilonClock { kDecision, kTrainingStep };
-const EnumNames<SeanEpsilonClock>& SeanEpsilonClockNames();  // decision|training_step
+/// network_step: k = 1 ms network time steps (step_us) processed by this agent's decisions so far
+/// (10 per 10 ms decision): the paper calls the network's 0.001 s step the "time-step" (LIF/LI
+/// equations, table "Time Resolution"), so "0.001 over every training time-step" can be read per
+/// network step; 0.8 -> 0.01 then takes 790 steps = 0.79 s of events instead of 7.9 s (an
+/// interpretation, results/sean/README.md).
+enum class SeanEpsilonClock { kDecision, kTrainingStep, kNetworkStep };
+const EnumNames<SeanEpsilonClock>& SeanEpsilonClockNames();  // decision|training_step|network_step
 
 /// How gamma^map / gamma^track discount the last valid result in the OFF rewards:
 /// once (paper as written: gamma N(t_last)) or per_tick (gamma^k N(t_last), k = ticks since t_last).
@@ -131,6 +136,11 @@ struct SeanLearnOptions {
   /// by measurement on the toy rate problem (2, 4, 8 learn alike with Huber; MSE is less robust).
   double reward_scale = 4.0;
   double q_zero = -1.0;           ///< Q value of a zero reward [Q units]; < 0: M/2 (paper head), 0 (dense)
+  /// Also regress Q_OFF on the counterfactual OFF reward of ticks whose ON was executed (the OFF
+  /// rewards of R_init / R_map / R_track need no estimator run, so they are known then). Not in the
+  /// paper (deviation, off by default): without it a greedy agent never sees OFF right after its own
+  /// triggers, so Q_OFF there is extrapolated from long idles (measured: mapping bursts, results/sean/README.md).
+  bool off_counterfactual = false;
 
   template <class V>
   void Visit(V& v) {
@@ -151,6 +161,7 @@ struct SeanLearnOptions {
     v.Enum("epsilon_clock", epsilon_clock, SeanEpsilonClockNames());
     v("reward_scale", reward_scale);
     v("q_zero", q_zero);
+    v("off_counterfactual", off_counterfactual);
   }
   void Check(const std::string& path) const;
 };

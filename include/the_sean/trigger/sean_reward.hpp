@@ -57,6 +57,9 @@ class SeanMapReward {
   /// Reward of the mapping agent's executed action at one decision tick. `init_phase`: the
   /// estimator was not initialised when the decision was taken (R_init), else R_map.
   double Compute(bool init_phase, bool executed, const TickOutcome& outcome, int64_t n_e);
+  /// The reward Compute(init_phase, false, ., n_e) would return now, without changing any state
+  /// (the counterfactual OFF reward of an executed ON; call it before Compute).
+  double OffReward(bool init_phase, int64_t n_e) const;
 
  private:
   double NormE(int64_t n_e);
@@ -73,6 +76,8 @@ class SeanTrackReward {
   explicit SeanTrackReward(const SeanRewardOptions& options);
   /// Reward of the tracking agent's executed action (only called while initialised).
   double Compute(bool executed, const TickOutcome& outcome, int64_t n_e);
+  /// The reward Compute(false, ., n_e) would return now, without changing any state.
+  double OffReward(int64_t n_e) const;
   /// Forget I_track(t_last) (after a re-initialisation the old pose information is void).
   void ResetLast() {
     i_last_ = 0.0;
