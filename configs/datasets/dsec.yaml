@@ -6,6 +6,14 @@ tracking:
   max_iterations: 10             # MAX_ITERATION
   huber_threshold: 50.0
   min_points: 300
+  # Deviation from ESVO / ESVO2 w/o IMU (zero-motion start): at street speed (~5 m/s, 5 cm and up to
+  # ~1 deg per 10 ms tick) the mini-batch LM stops short of the optimum from a zero-motion start
+  # and the shortfall accumulates as scale drift. Measured on the zurich_city_04b twin (esvo2,
+  # 12.25 s): APE 226.5 cm zero-motion, 2.7 cm when every solve starts at the ground-truth pose
+  # (--oracle track-init), 143 cm with ground-truth map poses but zero-motion starts (--oracle
+  # map-poses), 37.1 cm with this prior (README, issue 6). `--set tracking.motion_prior=zero`
+  # restores ESVO's behaviour.
+  motion_prior: constant_velocity
 scheduler:
   min_map_points: 300
 trigger:
