@@ -204,23 +204,40 @@ void RegularizeMap(const RegularizationParams& params, const RectifiedCamera& ca
   std::vector<double> rho_new(n);
   const DepthMap& m = *map;
   const int R = params.radius, W = m.width(), H = m.height();
-  // Dense copies of the valid points (index or -1, and 2 sigma) and an integral image of their
-  // count, so the neighbour count is O(1) and the window scan reads contiguous memory.
+  // The valid points in row-major pixel order (a per-row list, CSR), with the fields the window
+  // scan reads copied contiguously, and an integral image of their count: the neighbour count is
+  // O(1) and the window scan visits only valid points of each window row, in the same order
+  // (row by row, increasing column) as a dense scan of the window, so the sequential fusion below
+  // is bit-identical to it.
   std::vector<int32_t> idx(static_cast<std::size_t>(W) * H, -1);
-  std::vector<double> two_sigma(n);
-  std::vector<int32_t> integral(static_cast<std::size_t>(W + 1) * (H + 1), 0);
   for (std::size_t i = 0; i < n; ++i) {
-    const DepthPoint& p = m.points()[i];
-    two_sigma[i] = 2.0 * std::sqrt(p.variance);
-    if (p.valid()) idx[m.pixel(i)] = static_cast<int32_t>(i);
+    if (m.points()[i].valid()) idx[m.pixel(i)] = static_cast<int32_t>(i);
   }
+  std::vector<int32_t> integral(static_cast<std::size_t>(W + 1) * (H + 1), 0);
+  std::vector<int32_t> row_ptr(static_cast<std::size_t>(H) + 1, 0);
+  struct Neighbour {
+    double inv_depth, two_sigma, nu, scale2;
+  };
+  std::vector<Neighbour> nb;
+  nb.reserve(n);
   for (int r = 0; r < H; ++r) {
     int32_t row_sum = 0;
+    row_ptr[r] = static_cast<int32_t>(nb.size());
     for (int c = 0; c < W; ++c) {
-      row_sum += idx[static_cast<std::size_t>(r) * W + c] >= 0;
+      const int32_t j = idx[static_cast<std::size_t>(r) * W + c];
+      if (j >= 0) {
+        const DepthPoint& q = m.points()[j];
+        nb.push_back({q.inv_depth, 2.0 * std::sqrt(q.variance), q.nu, q.scale2});
+        ++row_sum;
+      }
       integral[static_cast<std::size_t>(r + 1) * (W + 1) + c + 1] = integral[static_cast<std::size_t>(r) * (W + 1) + c + 1] + row_sum;
     }
   }
+  row_ptr[H] = static_cast<int32_t>(nb.size());
+  // Valid points in row r with column < c.
+  auto row_count = [&](int r, int c) {
+    return integral[static_cast<std::size_t>(r + 1) * (W + 1) + c] - integral[static_cast<std::size_t>(r) * (W + 1) + c];
+  };
   auto one = [&](std::size_t i) {
     const DepthPoint& c = m.points()[i];
     rho_new[i] = c.inv_depth;
@@ -236,28 +253,27 @@ void RegularizeMap(const RegularizationParams& params, const RectifiedCamera& ca
       rho_new[i] = -1.0;
       return;
     }
-    const double ts = two_sigma[i];
+    const double rho_c = c.inv_depth;
+    const double ts = 2.0 * std::sqrt(c.variance);
     int n_close = 0;
     double nu_post = 0, rho_post = 0, s2_post = 0;
     for (int r = r0; r <= r1; ++r) {
-      const int32_t* line = idx.data() + static_cast<std::size_t>(r) * W;
-      for (int cc = c0; cc <= c1; ++cc) {
-        const int32_t j = line[cc];
-        if (j < 0) continue;
-        const DepthPoint& q = m.points()[j];
-        const double diff = std::abs(c.inv_depth - q.inv_depth);
-        if (!(diff < ts || diff < two_sigma[j])) continue;
+      const Neighbour* q = nb.data() + row_ptr[r] + row_count(r, c0);
+      const Neighbour* q_end = nb.data() + row_ptr[r] + row_count(r, c1 + 1);
+      for (; q != q_end; ++q) {
+        const double diff = std::abs(rho_c - q->inv_depth);
+        if (!(diff < ts || diff < q->two_sigma)) continue;
         if (n_close == 0) {
-          nu_post = q.nu;
-          rho_post = q.inv_depth;
-          s2_post = q.scale2;
+          nu_post = q->nu;
+          rho_post = q->inv_depth;
+          s2_post = q->scale2;
         } else {
           // Sequential Student-t fusion of the close set (ESVO: nu is not incremented here).
-          const double nu = std::min(nu_post, q.nu);
-          const double s2_sum = s2_post + q.scale2;
-          const double mu = (q.scale2 * rho_post + s2_post * q.inv_depth) / s2_sum;
-          const double d = rho_post - q.inv_depth;
-          s2_post = (nu + d * d / s2_sum) / (nu + 1.0) * (s2_post * q.scale2) / s2_sum;
+          const double nu = std::min(nu_post, q->nu);
+          const double s2_sum = s2_post + q->scale2;
+          const double mu = (q->scale2 * rho_post + s2_post * q->inv_depth) / s2_sum;
+          const double d = rho_post - q->inv_depth;
+          s2_post = (nu + d * d / s2_sum) / (nu + 1.0) * (s2_post * q->scale2) / s2_sum;
           nu_post = nu;
           rho_post = mu;
         }

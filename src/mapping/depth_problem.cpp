@@ -19,6 +19,8 @@ DepthProblem::DepthProblem(const DepthProblemParams& params, const RectifiedCame
   TSB_ASSERT(ts_left_.type() == CV_8U && ts_right_.type() == CV_8U);
   r_.resize(num_residuals());
   r2_.resize(num_residuals());
+  hrow_.resize(static_cast<std::size_t>(params_.patch_width) * (params_.patch_height + 1));
+  src_.resize(static_cast<std::size_t>(params_.patch_width) + 1);
 }
 
 void DepthProblem::Set(const Vec2& x_left, const SE3& T_obs_virtual) {
@@ -52,13 +54,31 @@ bool DepthProblem::Patch(const cv::Mat& img, const Vec2& x, double* out) const {
   if (c0 < 0 || r0 < 0 || c0 + w >= img.cols || r0 + h >= img.rows) return false;
   const double q2 = x.x() - fxl, q1 = 1.0 - q2;  // x weights
   const double q4 = x.y() - fyl, q3 = 1.0 - q4;  // y weights
-  for (int y = 0; y < h; ++y) {
+  // Horizontal interpolation of each of the h + 1 source rows once, then the vertical blend:
+  // out = q3 (q1 a_k + q2 a_k+1) + q4 (q1 b_k + q2 b_k+1) with exactly the same operations (and
+  // so the same rounding) as blending the four corners per output pixel.
+  double* hrow = hrow_.data();
+  double* src = src_.data();
+  const __m128d q1v = _mm_set1_pd(q1), q2v = _mm_set1_pd(q2), q3v = _mm_set1_pd(q3), q4v = _mm_set1_pd(q4);
+  for (int y = 0; y <= h; ++y) {
     const uint8_t* a = img.ptr<uint8_t>(r0 + y) + c0;
-    const uint8_t* b = img.ptr<uint8_t>(r0 + y + 1) + c0;
-    double* o = out + y * w;
-    for (int k = 0; k < w; ++k) {
-      o[k] = q3 * (q1 * a[k] + q2 * a[k + 1]) + q4 * (q1 * b[k] + q2 * b[k + 1]);
+    for (int k = 0; k <= w; ++k) src[k] = a[k];
+    double* o = hrow + y * w;
+    int k = 0;
+    for (; k + 1 < w; k += 2) {
+      _mm_storeu_pd(o + k, _mm_add_pd(_mm_mul_pd(q1v, _mm_loadu_pd(src + k)), _mm_mul_pd(q2v, _mm_loadu_pd(src + k + 1))));
     }
+    for (; k < w; ++k) o[k] = q1 * src[k] + q2 * src[k + 1];
+  }
+  for (int y = 0; y < h; ++y) {
+    const double* a = hrow + y * w;
+    const double* b = a + w;
+    double* o = out + y * w;
+    int k = 0;
+    for (; k + 1 < w; k += 2) {
+      _mm_storeu_pd(o + k, _mm_add_pd(_mm_mul_pd(q3v, _mm_loadu_pd(a + k)), _mm_mul_pd(q4v, _mm_loadu_pd(b + k))));
+    }
+    for (; k < w; ++k) o[k] = q3 * a[k] + q4 * b[k];
   }
   return true;
 }

@@ -42,8 +42,10 @@ std::vector<MappingEvent> DenoiseEvents(const std::vector<MappingEvent>& all,
 }
 
 std::vector<MappingEvent> SampleContourPoints(const cv::Mat& count_raw, int cells_x, int cells_y, int n_points,
-                                              uint64_t seed, const RectificationMaps& maps, int64_t t_ns) {
+                                              uint64_t seed, const RectificationMaps& maps, int64_t t_ns,
+                                              const cv::Mat* sort_key) {
   TSB_ASSERT(count_raw.type() == CV_8U && cells_x > 0 && cells_y > 0);
+  TSB_ASSERT(sort_key == nullptr || (sort_key->type() == CV_8U && sort_key->size() == count_raw.size()));
   const int H = count_raw.rows, W = count_raw.cols;
   const int cw = (W + cells_x - 1) / cells_x, ch = (H + cells_y - 1) / cells_y;
   const int n_cells = cells_x * cells_y;
@@ -55,9 +57,10 @@ std::vector<MappingEvent> SampleContourPoints(const cv::Mat& count_raw, int cell
   int n_total = 0;
   for (int y = 0; y < H; ++y) {
     const uint8_t* row = count_raw.ptr<uint8_t>(y);
+    const uint8_t* key = sort_key != nullptr ? sort_key->ptr<uint8_t>(y) : row;
     for (int x = 0; x < W; ++x) {
       if (row[x] == 0) continue;
-      cells[(y / ch) * cells_x + x / cw].push_back({row[x], static_cast<uint16_t>(x), static_cast<uint16_t>(y)});
+      cells[(y / ch) * cells_x + x / cw].push_back({key[x], static_cast<uint16_t>(x), static_cast<uint16_t>(y)});
       ++n_total;
     }
   }

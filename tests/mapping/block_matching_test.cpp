@@ -106,6 +106,87 @@ TEST_F(BlockMatchingTest, Esvo2SubpixelVertexRecoversFractionalDisparity) {
   }
 }
 
+TEST_F(BlockMatchingTest, LeftRightAndUniquenessChecksKeepCleanMatches) {
+  // A plain shifted pair: every match is unique and left-right consistent, so the checks must
+  // not remove any match or change its disparity.
+  const int d_true = 11;
+  const cv::Mat right = testing::RenderShifted(kW, kH, d_true);
+  BlockMatchingParams p;
+  p.min_disparity = 1;
+  p.max_disparity = 40;
+  p.threshold = 0.1;
+  p.uniqueness = 0.1;
+  p.lr_tolerance = 1;
+  BlockMatcher bm(p);
+  for (int y = 6; y < kH - 6; y += 5) {
+    for (int x = 60; x < kW - 10; x += 7) {
+      BlockMatch m;
+      ASSERT_EQ(bm.MatchEsvo(left_, right, mask_, x + 0.3f, y + 0.6f, &m), BmStatus::kMatched) << x << "," << y;
+      EXPECT_EQ(m.disparity, d_true);
+      ASSERT_EQ(bm.MatchEsvo2(left_, right, mask_, x + 0.3f, y + 0.6f, &m), BmStatus::kMatched) << x << "," << y;
+      EXPECT_EQ(m.disparity, d_true);
+    }
+  }
+}
+
+TEST_F(BlockMatchingTest, LeftRightCheckRejectsAmbiguousRightPatch) {
+  // The left patch at x = 90 is repeated at x = 120; right = left shifted by d = 8. The forward
+  // search from x = 90 finds d = 8 uniquely (the copy would need d = -22), but the right patch
+  // at 82 matches the left image at 90 (d' = 8) and at 120 (d' = 38) equally well, and the tie
+  // goes to the larger disparity: left-right inconsistent.
+  cv::Mat left = left_.clone();
+  for (int y = 0; y < kH; ++y) {
+    for (int x = 113; x <= 127; ++x) left.at<uint8_t>(y, x) = left.at<uint8_t>(y, x - 30);
+  }
+  const int d = 8;
+  cv::Mat right = cv::Mat::zeros(kH, kW, CV_8U);
+  for (int y = 0; y < kH; ++y) {
+    for (int x = 0; x + d < kW; ++x) right.at<uint8_t>(y, x) = left.at<uint8_t>(y, x + d);
+  }
+  BlockMatchingParams p;
+  p.min_disparity = 1;
+  p.max_disparity = 40;
+  p.threshold = 0.1;
+  for (int lr : {-1, 1}) {
+    p.lr_tolerance = lr;
+    BlockMatcher bm(p);
+    BlockMatch m;
+    const BmStatus expected = lr < 0 ? BmStatus::kMatched : BmStatus::kLeftRightFailed;
+    EXPECT_EQ(bm.MatchEsvo(left, right, mask_, 90.0f, 30.0f, &m), expected) << lr;
+    EXPECT_EQ(bm.MatchEsvo2(left, right, mask_, 90.0f, 30.0f, &m), expected) << lr;
+    if (lr < 0) {
+      EXPECT_EQ(m.disparity, d);
+    }
+  }
+}
+
+TEST_F(BlockMatchingTest, UniquenessRejectsRepeatedTexture) {
+  // A texture of period 12 px: the costs have equal minima at d and d + 12 in the search range.
+  auto periodic = [](int w, int h, int shift) {
+    cv::Mat img(h, w, CV_8U);
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        const int u = ((x + shift) % 12 + 12) % 12;
+        img.at<uint8_t>(y, x) = static_cast<uint8_t>(20 + 17 * u + 5 * (y % 3));
+      }
+    }
+    return img;
+  };
+  const cv::Mat left = periodic(kW, kH, 0), right = periodic(kW, kH, 7);
+  BlockMatchingParams p;
+  p.min_disparity = 1;
+  p.max_disparity = 40;
+  p.threshold = 0.1;
+  for (double u : {0.0, 0.1}) {
+    p.uniqueness = u;
+    BlockMatcher bm(p);
+    BlockMatch m;
+    const BmStatus expected = u > 0.0 ? BmStatus::kNotUnique : BmStatus::kMatched;
+    EXPECT_EQ(bm.MatchEsvo(left, right, mask_, 90.0f, 30.0f, &m), expected) << u;
+    EXPECT_EQ(bm.MatchEsvo2(left, right, mask_, 90.0f, 30.0f, &m), expected) << u;
+  }
+}
+
 TEST_F(BlockMatchingTest, RejectsUnusableCoordinates) {
   BlockMatcher bm(BlockMatchingParams{});
   BlockMatch m;

@@ -32,6 +32,15 @@ struct BlockMatchingParams {
   int max_disparity = 40; ///< [px]
   int step = 1;           ///< coarse search step [px]
   double threshold = 0.1; ///< accept if cost <= threshold (esvo2: <= 1.02 threshold)
+  /// Uniqueness test on the cost curve (0 = off, as ESVO/ESVO2): reject the match if some
+  /// evaluated disparity more than 1 px away from the best has cost < best / (1 - uniqueness),
+  /// i.e. the best cost must be `uniqueness` (fraction) below every other candidate (the
+  /// cv::StereoSGBM uniquenessRatio rule on the ZNCC cost).
+  double uniqueness = 0.0;
+  /// Left-right consistency (-1 = off, as ESVO/ESVO2): the matched right patch is searched back
+  /// along the left epipolar line over the same disparity range; reject unless the best left
+  /// disparity is within this many px of the forward one.
+  int lr_tolerance = -1;
 };
 
 /// One left-right correspondence of a rectified left coordinate.
@@ -47,7 +56,17 @@ struct BlockMatch {
 };
 
 /// Why a coordinate was not matched (for diagnostics and tests).
-enum class BmStatus { kMatched, kOutside, kMasked, kBorder, kLowInformation, kSearchFailed, kAboveThreshold };
+enum class BmStatus {
+  kMatched,
+  kOutside,
+  kMasked,
+  kBorder,
+  kLowInformation,
+  kSearchFailed,
+  kAboveThreshold,
+  kNotUnique,        ///< failed BlockMatchingParams::uniqueness
+  kLeftRightFailed,  ///< failed BlockMatchingParams::lr_tolerance
+};
 
 class BlockMatcher {
  public:
@@ -71,6 +90,10 @@ class BlockMatcher {
   BmStatus Prepare(const cv::Mat& ts_left, const cv::Mat& valid_mask, float xr, float yr, BlockMatch* m,
                    int64_t* sl, int64_t* sll) const;
   bool PatchInside(int x, int y, int width, int height) const;
+  /// Uniqueness and left-right checks of an accepted match (costs[d - d0] of the evaluated
+  /// disparities, < 0 = not evaluated); kMatched if both pass or are off.
+  BmStatus Verify(const cv::Mat& ts_left, const cv::Mat& ts_right, const BlockMatch& m, const double* costs, int d0,
+                  int d1, int search_lo, int search_hi) const;
   BlockMatchingParams p_;
 };
 

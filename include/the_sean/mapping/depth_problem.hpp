@@ -72,7 +72,7 @@ class DepthProblem {
   Vec2 x_ = Vec2::Zero();
   Mat3 R_ = Mat3::Identity();
   Vec3 t_ = Vec3::Zero();
-  mutable std::vector<double> r_, r2_;
+  mutable std::vector<double> r_, r2_, hrow_, src_;
 };
 
 struct DepthEstimate {

@@ -37,9 +37,11 @@ std::vector<MappingEvent> DenoiseEvents(const std::vector<MappingEvent>& all,
 /// (seeded; ESVO2 uses an unseeded random_shuffle) and stably sorted by count, descending; a cell
 /// gives min(floor(n_points r_c), n_c / 2) pixels, r_c = 0.75 n_c / n_total; the remaining budget
 /// is spread evenly over the cells (still capped at n_c / 2). Returned in sampling order (cell by
-/// cell), with time t_ns and rectified coordinates from `maps`.
+/// cell), with time t_ns and rectified coordinates from `maps`. `sort_key` (raw size, CV_8U):
+/// sort by it instead of the count (not ESVO2; MappingOptions::aa_sort_recency).
 std::vector<MappingEvent> SampleContourPoints(const cv::Mat& count_raw, int cells_x, int cells_y, int n_points,
-                                              uint64_t seed, const RectificationMaps& maps, int64_t t_ns);
+                                              uint64_t seed, const RectificationMaps& maps, int64_t t_ns,
+                                              const cv::Mat* sort_key = nullptr);
 
 /// ESVO2 selectPoint: points 4 px inside a 4 px margin (raw and rectified) are split by the local
 /// edge orientation from the negative-TS Sobel gradients at their rectified pixel:

@@ -60,6 +60,12 @@ struct MappingOptions {
   /// one (not ESVO2, whose variance-only evaluation keeps integer disparities; see
   /// results/mapping/README.md). esvo refines rho by LM and ignores it.
   bool bm_subpixel = false;
+  /// Uniqueness test on the BM cost curve (not ESVO/ESVO2; 0 = off): the best cost must be this
+  /// fraction below every candidate more than 1 px away (cv::StereoSGBM's uniquenessRatio rule).
+  double bm_uniqueness = 0.0;
+  /// Left-right consistency of BM matches (not ESVO/ESVO2; -1 = off): the matched right patch is
+  /// matched back along the left line and must land within this many px of the forward disparity.
+  int bm_lr_tolerance = -1;
   double residual_vis_threshold = 20;  ///< culling: per-pixel residual [TS units]
   double stdvar_vis_threshold = 0.015; ///< culling: max sigma of the inverse depth [1/m]
   int age_vis_threshold = 1;         ///< min fusions for a point to be kept when cleaning
@@ -92,6 +98,12 @@ struct MappingOptions {
   int aa_process_event_num = 1000;   ///< contour points sampled per AA render (PROCESS_EVENT_NUM_AA)
   int aa_cells_x = 4;                ///< contour sampling cells (ESVO2 x_patches)
   int aa_cells_y = 3;                ///< (y_patches)
+  /// esvo2: sample contour points only at pixels whose rectified left TS is >= this (0 = off,
+  /// as ESVO2), i.e. that fired within tau ln(255 / aa_min_ts) before the observation.
+  int aa_min_ts = 0;
+  /// esvo2: sort each cell's contour pixels by their rectified left TS (newest first, ESVO's
+  /// newest-events rule) instead of by AA count (ESVO2). false = ESVO2.
+  bool aa_sort_recency = false;
   int min_step_points = 100;         ///< skip the step if fewer sampled points (ESVO2 dataTransferring)
   int64_t sampling_seed = 1;         ///< seed of the per-cell shuffle (ESVO2 uses unseeded random_shuffle)
   double eta_select_points = 0.1;    ///< |du|/|dv| below this -> near-horizontal edge (temporal set)
@@ -121,6 +133,8 @@ struct MappingOptions {
     v("bm_step", bm_step);
     v("bm_zncc_threshold", bm_zncc_threshold);
     v("bm_subpixel", bm_subpixel);
+    v("bm_uniqueness", bm_uniqueness);
+    v("bm_lr_tolerance", bm_lr_tolerance);
     v("residual_vis_threshold", residual_vis_threshold);
     v("stdvar_vis_threshold", stdvar_vis_threshold);
     v("age_vis_threshold", age_vis_threshold);
@@ -143,6 +157,8 @@ struct MappingOptions {
     v("aa_process_event_num", aa_process_event_num);
     v("aa_cells_x", aa_cells_x);
     v("aa_cells_y", aa_cells_y);
+    v("aa_min_ts", aa_min_ts);
+    v("aa_sort_recency", aa_sort_recency);
     v("min_step_points", min_step_points);
     v("sampling_seed", sampling_seed);
     v("eta_select_points", eta_select_points);
