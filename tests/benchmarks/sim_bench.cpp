@@ -4,6 +4,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -59,7 +60,7 @@ void BM_SimulatorCore(benchmark::State& state) {
   state.counters["ns_per_pixel_render"] =
       benchmark::Counter(static_cast<double>(pixels), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_SimulatorCore)->Args({240, 1})->Args({346, 1})->Args({640, 1})->Args({640, 0})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SimulatorCore)->Args({240, 1})->Args({346, 1})->Args({640, 1})->Args({640, 0})->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
 
 void BM_TextureSample(benchmark::State& state) {
   TextureOptions o;
@@ -92,7 +93,38 @@ void BM_TwinDemo(benchmark::State& state) {
   std::filesystem::remove_all(dir);
   state.counters["events_per_s"] = benchmark::Counter(static_cast<double>(events), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_TwinDemo)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_TwinDemo)->Unit(benchmark::kSecond)->Iterations(1)->MeasureProcessCPUTime();
+
+// One preset of each dataset family generated and written (RPG text, MVSEC HDF5, DSEC
+// Blosc-zstd HDF5), one thread, at the start of its evaluation window: the setup (textures, ray
+// tables, the survey of the whole window) is included, so short spans understate the rate of a
+// full-length twin (see results/twins/speed.md). Rates are per second of process CPU time.
+void BM_TwinPreset(benchmark::State& state, const char* preset, double duration_s) {
+  SetLogLevel(LogLevel::kQuiet);
+  const std::string dir = (std::filesystem::temp_directory_path() / (std::string("tsb_bench_") + preset)).string();
+  TwinOptions o = PresetOptions(preset);
+  o.duration_s = duration_s;
+  o.threads = 1;
+  int64_t events = 0, pixels = 0;
+  for (auto _ : state) {
+    const TwinResult r = SimulateTwin(o, dir);
+    events += r.left.events + r.right.events;
+    for (const auto& c : r.sim.cameras) pixels += c.pixel_renders;
+  }
+  std::filesystem::remove_all(dir);
+  state.counters["events"] = static_cast<double>(events) / static_cast<double>(state.iterations());
+  state.counters["events_per_cpu_s"] = benchmark::Counter(static_cast<double>(events), benchmark::Counter::kIsRate);
+  state.counters["pixel_renders_per_event"] = static_cast<double>(pixels) / static_cast<double>(std::max<int64_t>(1, events));
+}
+BENCHMARK_CAPTURE(BM_TwinPreset, rpg_box_2s, "rpg_box", 2.0)->Unit(benchmark::kSecond)->Iterations(1)->MeasureProcessCPUTime();
+BENCHMARK_CAPTURE(BM_TwinPreset, mvsec_indoor_flying1_1s, "mvsec_indoor_flying1", 1.0)
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1)
+    ->MeasureProcessCPUTime();
+BENCHMARK_CAPTURE(BM_TwinPreset, dsec_zurich_city_04a_0_5s, "dsec_zurich_city_04a", 0.5)
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1)
+    ->MeasureProcessCPUTime();
 
 }  // namespace
 }  // namespace the_sean

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstring>
+#include <iterator>
 #include <limits>
 
 #include "the_sean/events/sim/huge_page_allocator.hpp"
@@ -706,8 +707,9 @@ void EventSimulator::Impl::Emit(int64_t release, const Sink& sink, bool final) {
     const int64_t last_epoch = (final ? t1 : release) / kEpochNs;
     for (; c.next_epoch <= last_epoch; ++c.next_epoch) Noise(static_cast<int>(ci), c.next_epoch, &c.fresh);
     std::sort(c.fresh.begin(), c.fresh.end());
-    c.merged.resize(c.kept.size() + c.fresh.size());
-    std::merge(c.kept.begin(), c.kept.end(), c.fresh.begin(), c.fresh.end(), c.merged.begin());
+    c.merged.clear();
+    c.merged.reserve(c.kept.size() + c.fresh.size());
+    std::merge(c.kept.begin(), c.kept.end(), c.fresh.begin(), c.fresh.end(), std::back_inserter(c.merged));
     c.fresh.clear();
     const std::size_t n = static_cast<std::size_t>(std::lower_bound(c.merged.begin(), c.merged.end(), limit) - c.merged.begin());
     EventArray& ea = chunk[ci];
@@ -779,8 +781,12 @@ void EventSimulator::Run(int64_t t0_ns, int64_t t1_ns, const Sink& sink, const P
     const std::size_t n = m.work.size();
     const int nt = std::min<int>(m.pool.num_threads(), static_cast<int>(std::max<std::size_t>(1, n)));
     m.pool.ParallelForRange(static_cast<std::size_t>(nt), [&](std::size_t, std::size_t, int) {
+      bool first = true;
       for (std::size_t k = next++; k < n; k = next++) {
-        if (k + 1 < n) m.PrefetchTile(m.work[k + 1].first, m.work[k + 1].second);  // likely this thread's next
+        // Per-pixel state of the tiles this thread likely renders next (a hint only).
+        if (first && k + 1 < n) m.PrefetchTile(m.work[k + 1].first, m.work[k + 1].second);
+        if (k + 2 < n) m.PrefetchTile(m.work[k + 2].first, m.work[k + 2].second);
+        first = false;
         m.RenderTile(m.work[k].first, m.work[k].second, t_new, emit);
       }
     });

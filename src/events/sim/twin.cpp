@@ -756,7 +756,7 @@ TwinEstimate EstimateTwin(const TwinOptions& options) {
   // dataset family: geometric mean of measured / raw over the full-length twins of seed 1 on disk
   // on 2026-12-15 (counts of `the_sean_bench info`, /work/tw/full; results/twins/README.md):
   // RPG box/monitor/bin/desk 0.441 0.326 0.359 0.405, MVSEC 1/2/3 0.502 0.555 0.527, DSEC 04a/b/e
-  // 0.594 0.737 0.466. Residual over those twins: -21 % .. +25 %.
+  // 0.594 0.737 0.466. Calibrated estimate / measured over those twins: 0.80 .. 1.26.
   switch (s.preset->format) {
     case TwinFormat::kRpg: e.calibration = 0.380; break;
     case TwinFormat::kMvsec: e.calibration = 0.528; break;
