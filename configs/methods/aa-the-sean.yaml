@@ -9,16 +9,20 @@ trigger:
   policy: sean
   sean_scope: both
   sean:
-    # Settings the paper leaves open, chosen on tuning twins (not the reported ones;
-    # results/sean/README.md): on rpg_desk 10 s (seed 1) r_idle_map 1.8 / r_idle_track 0.6 with the
-    # per-tick idle decay gamma^k and the idle input in the state gave the lowest APE with TTR
-    # 96 % / MTR 10 % after exploration; the paper-as-written stationary OFF reward (idle_decay
-    # once, no idle input) either maps on ~half the ticks (1.1/0.6) or stops mapping and tracking
-    # (2.5/1.2: tracking on 10 % of the ticks after exploration). Deviations from the
-    # paper's state and reward: idle_input_ticks, idle_decay per_tick.
+    # Settings the paper leaves open, chosen on tuning twins that are not reported
+    # (/work/tw/sean_rpg_desk_10s, sean_rpg_box_10s, sean_rpg_monitor_s7; results/sean/README.md
+    # section 5). Deviations from the paper's state/learning rule: idle_input_ticks, idle_decay
+    # per_tick, off_counterfactual; epsilon_clock network_step is a reading of "0.001 over every
+    # training time-step" (the paper's 1 ms network time-step): exploration 0.8 -> 0.01 in 0.79 s.
+    # r_idle_map 2.4 / r_idle_track 0.8 (was 1.8 / 0.6): on the 3 tuning twins TS-THE-SEAN vs esvo
+    # APE -36 %, TTR -20 %, MTR -75 %; AA-THE-SEAN vs esvo2 APE +20 % (rpg_desk +133 %), TTR -15 %,
+    # MTR -58 %; mapping more (r_idle_map 1.2-2.2) cost APE there (results/sean/README.md section 5).
     network:
       idle_input_ticks: 10
+    learning:
+      epsilon_clock: network_step
+      off_counterfactual: true
     reward:
-      r_idle_map: 1.8
-      r_idle_track: 0.6
+      r_idle_map: 2.4
+      r_idle_track: 0.8
       idle_decay: per_tick
