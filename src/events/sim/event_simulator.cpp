@@ -554,8 +554,12 @@ void EventSimulator::Impl::RenderTile(int ci, int t, int64_t t_new, bool emit) {
         g.bu = bu;
         g.bv = bv;
         g.lod = lod;
-        for (int j = 0; j < 4; ++j) {
-          if (g.tex[j] != nullptr) g.tex[j]->Prefetch(bu[j], bv[j], lod[j]);
+        if (same && textured) {
+          g.tex[0]->Prefetch4(bu, bv, lod);
+        } else {
+          for (int j = 0; j < 4; ++j) {
+            if (g.tex[j] != nullptr) g.tex[j]->Prefetch(bu[j], bv[j], lod[j]);
+          }
         }
       }
     }

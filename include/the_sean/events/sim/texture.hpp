@@ -19,6 +19,7 @@
 /// plane's nearest viewing distance d_near and the finest pixel angle alpha_min of the cameras:
 /// texel_m = texel_px * d_near * alpha_min (see scene.hpp, AssignTextureScales).
 
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <string>
@@ -129,6 +130,27 @@ class Texture {
     if (f <= 0.25f || f >= 0.75f) return;
     const Level& b = lv_[static_cast<std::size_t>(k) + 1];
     PrefetchLevel(b, u * b.scale, v * b.scale);
+  }
+
+  /// Prefetches the texels that Sample4(u, v, lod) reads (the same levels, for every lane).
+  void Prefetch4(v4f u, v4f v, v4f lod) const {
+    const v4f zero = {0, 0, 0, 0};
+    const v4f lc = lod > zero ? lod : zero;
+    const v4i above = lc >= top_;
+    const v4f lcc = above ? zero : lc;
+    const v4i k = __builtin_convertvector(lcc, v4i);
+    const v4f f = lcc - __builtin_convertvector(k, v4f);
+    const v4i need = (f >= 0.75f) | ((f > 0.25f) & (f < 0.75f));
+    const int top = static_cast<int>(lv_.size()) - 1;
+    const bool any = need[0] | need[1] | need[2] | need[3];
+    for (int j = 0; j < 4; ++j) {
+      const Level& a = lv_[static_cast<std::size_t>(k[j])];
+      PrefetchLevel(a, u[j] * a.scale, v[j] * a.scale);
+      if (any) {
+        const Level& b = lv_[static_cast<std::size_t>(std::min(k[j] + 1, top))];
+        PrefetchLevel(b, u[j] * b.scale, v[j] * b.scale);
+      }
+    }
   }
 
   /// Sample() of four points at once (bit-identical to four scalar calls).
