@@ -46,6 +46,7 @@ mapping:
   bm_step: 1                 # ESVO2 dsec 3 (coarse-to-fine); 1 as ESVO: results/mapping/README.md
   bm_zncc_threshold: 0.1    # ESVO2 dsec 0.2; ESVO's 0.1: results/mapping/README.md
   bm_subpixel: true          # not ESVO2: results/mapping/README.md
+  aa_sort_recency: true      # not ESVO2 (sample contour pixels newest first, not by count): results/mapping/README.md
   sgm:
     num_disparities: 160     # BM_max_disparity 150, rounded up to a multiple of 16
     block_size: 11

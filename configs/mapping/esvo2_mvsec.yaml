@@ -46,6 +46,7 @@ mapping:
   bm_step: 1
   bm_zncc_threshold: 0.1
   bm_subpixel: true          # not ESVO2: results/mapping/README.md
+  aa_sort_recency: true      # not ESVO2 (sample contour pixels newest first, not by count): results/mapping/README.md
   sgm:
     num_disparities: 48
     block_size: 11

@@ -155,32 +155,29 @@ void StereoMapper::CheckInput(const MappingInput& in, const char* what) const {
 
 std::vector<MappingEvent> StereoMapper::ContourSample(const MappingInput& in) const {
   const uint64_t seed = HashKeys(static_cast<uint64_t>(o_.sampling_seed), static_cast<uint64_t>(in.t_ns));
-  if (o_.aa_min_ts == 0 && !o_.aa_sort_recency) {
+  if (!o_.aa_sort_recency) {
     return SampleContourPoints(in.aa->count_raw, o_.aa_cells_x, o_.aa_cells_y, o_.aa_process_event_num, seed,
                                left_maps_, in.t_ns);
   }
   // The rectified left TS at each contour pixel: how recently it fired. ESVO2 matches every
   // point at the observation pose (no virtual views), so older contour pixels carry the motion
-  // since their events (and TS trails) into the map. aa_min_ts drops pixels below a TS value;
-  // aa_sort_recency samples each cell newest first (ESVO's newest-events rule) instead of by count.
-  cv::Mat count = in.aa->count_raw.clone();
+  // since their events (and TS trails) into the map; aa_sort_recency samples each cell newest
+  // first (ESVO's newest-events rule) instead of by count.
+  const cv::Mat& count = in.aa->count_raw;
   cv::Mat key = cv::Mat::zeros(count.size(), CV_8U);
   const cv::Mat& ts = in.ts->ts_left;
   for (int y = 0; y < count.rows; ++y) {
-    uint8_t* row = count.ptr<uint8_t>(y);
+    const uint8_t* row = count.ptr<uint8_t>(y);
     uint8_t* k = key.ptr<uint8_t>(y);
     for (int x = 0; x < count.cols; ++x) {
       if (row[x] == 0) continue;
       float xr, yr;
-      const uint8_t v = left_maps_.RawToRect(x, y, &xr, &yr)
-                            ? ts.at<uint8_t>(static_cast<int>(yr), static_cast<int>(xr))
-                            : static_cast<uint8_t>(0);
-      if (v < o_.aa_min_ts) row[x] = 0;
-      k[x] = v;
+      k[x] = left_maps_.RawToRect(x, y, &xr, &yr) ? ts.at<uint8_t>(static_cast<int>(yr), static_cast<int>(xr))
+                                                   : static_cast<uint8_t>(0);
     }
   }
   return SampleContourPoints(count, o_.aa_cells_x, o_.aa_cells_y, o_.aa_process_event_num, seed, left_maps_, in.t_ns,
-                             o_.aa_sort_recency ? &key : nullptr);
+                             &key);
 }
 
 void StereoMapper::SelectEsvo(const MappingInput& in, std::vector<MappingEvent>* events, std::vector<int>* pose,

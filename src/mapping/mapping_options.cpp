@@ -59,7 +59,6 @@ void MappingOptions::Check(const std::string& path) const {
   TSB_CHECK_GE(path, publish_min_points, 0);
   TSB_CHECK_GE(path, aa_process_event_num, 1);
   TSB_CHECK_GE(path, min_step_points, 0);
-  TSB_CHECK_RANGE(path, aa_min_ts, 0, 255);
   TSB_CHECK_OPTION(temporal_patch_rows >= 1 && temporal_patch_rows % 2 == 1, path, temporal_patch_rows, "odd and >= 1");
   TSB_CHECK_OPTION(temporal_patch_cols >= 3 && temporal_patch_cols % 2 == 1, path, temporal_patch_cols, "odd and >= 3");
   TSB_CHECK_GT(path, residual_vis_threshold_ln, 0.0);

@@ -155,13 +155,16 @@ MappingOptions Options(MappingMethod method, bool vga, int n_events) {
   return o;
 }
 
-void MappingStep(benchmark::State& state, MappingMethod method, bool vga) {
+/// variant (esvo2): 0 = ESVO2, 1 = + aa_sort_recency, 2 = + aa_sort_recency and bm_lr_tolerance 1.
+void MappingStep(benchmark::State& state, MappingMethod method, bool vga, int variant = 0) {
   cv::setNumThreads(0);
   const int n_events = vga ? 5000 : 1000;
   const Scene scene(vga ? "dsec" : "mvsec", vga ? 30.0 : 10.0, n_events);
   ThreadPool pool(static_cast<int>(state.range(0)));
   StageTimer timer;
-  const MappingOptions o = Options(method, vga, n_events);
+  MappingOptions o = Options(method, vga, n_events);
+  o.aa_sort_recency = variant >= 1;
+  o.bm_lr_tolerance = variant >= 2 ? 1 : -1;
   std::unique_ptr<Mapper> mapper = Mapper::Create(o, scene.rig, scene.left, scene.right, &pool, &timer);
   const MappingInput in = scene.Input();
   if (!mapper->Initialize(in).success) {
@@ -189,10 +192,14 @@ void MappingStep(benchmark::State& state, MappingMethod method, bool vga) {
 
 void BM_MappingStepEsvo346(benchmark::State& s) { MappingStep(s, MappingMethod::kEsvo, false); }
 void BM_MappingStepEsvo2_346(benchmark::State& s) { MappingStep(s, MappingMethod::kEsvo2, false); }
+void BM_MappingStepEsvo2Recency_346(benchmark::State& s) { MappingStep(s, MappingMethod::kEsvo2, false, 1); }
+void BM_MappingStepEsvo2RecencyLr_346(benchmark::State& s) { MappingStep(s, MappingMethod::kEsvo2, false, 2); }
 void BM_MappingStepEsvo640(benchmark::State& s) { MappingStep(s, MappingMethod::kEsvo, true); }
 void BM_MappingStepEsvo2_640(benchmark::State& s) { MappingStep(s, MappingMethod::kEsvo2, true); }
 BENCHMARK(BM_MappingStepEsvo346)->MeasureProcessCPUTime()->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MappingStepEsvo2_346)->MeasureProcessCPUTime()->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MappingStepEsvo2Recency_346)->MeasureProcessCPUTime()->ArgName("threads")->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MappingStepEsvo2RecencyLr_346)->MeasureProcessCPUTime()->ArgName("threads")->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MappingStepEsvo640)->MeasureProcessCPUTime()->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MappingStepEsvo2_640)->MeasureProcessCPUTime()->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 

@@ -98,11 +98,10 @@ struct MappingOptions {
   int aa_process_event_num = 1000;   ///< contour points sampled per AA render (PROCESS_EVENT_NUM_AA)
   int aa_cells_x = 4;                ///< contour sampling cells (ESVO2 x_patches)
   int aa_cells_y = 3;                ///< (y_patches)
-  /// esvo2: sample contour points only at pixels whose rectified left TS is >= this (0 = off,
-  /// as ESVO2), i.e. that fired within tau ln(255 / aa_min_ts) before the observation.
-  int aa_min_ts = 0;
   /// esvo2: sort each cell's contour pixels by their rectified left TS (newest first, ESVO's
-  /// newest-events rule) instead of by AA count (ESVO2). false = ESVO2.
+  /// newest-events rule) instead of by AA count (ESVO2). ESVO2 matches every point at the
+  /// observation pose, so older contour pixels (and TS trails) carry the motion since their
+  /// events into the map. false = ESVO2.
   bool aa_sort_recency = false;
   int min_step_points = 100;         ///< skip the step if fewer sampled points (ESVO2 dataTransferring)
   int64_t sampling_seed = 1;         ///< seed of the per-cell shuffle (ESVO2 uses unseeded random_shuffle)
@@ -157,7 +156,6 @@ struct MappingOptions {
     v("aa_process_event_num", aa_process_event_num);
     v("aa_cells_x", aa_cells_x);
     v("aa_cells_y", aa_cells_y);
-    v("aa_min_ts", aa_min_ts);
     v("aa_sort_recency", aa_sort_recency);
     v("min_step_points", min_step_points);
     v("sampling_seed", sampling_seed);
