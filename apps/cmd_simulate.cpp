@@ -44,7 +44,8 @@ CommandFn AddSimulateCommand(CLI::App& app) {
                     p.description.c_str());
       }
       std::printf("(expected events: both cameras, estimated from the mean image speed of a geometric survey and the\n"
-                  " texture's log-intensity gradient over the contrast threshold; the measured counts are in twin.yaml)\n");
+                  " texture's log-intensity gradient over the contrast threshold, times a per-family factor fitted to\n"
+                  " the measured counts of the full-length twins (0.8-1.26x of them); measured counts are in twin.yaml)\n");
       return 0;
     }
     TSB_ENSURE(!a->preset.empty(), UsageError, "simulate: --preset is required (see --list)");
