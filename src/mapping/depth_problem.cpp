@@ -20,7 +20,7 @@ DepthProblem::DepthProblem(const DepthProblemParams& params, const RectifiedCame
   r_.resize(num_residuals());
   r2_.resize(num_residuals());
   hrow_.resize(static_cast<std::size_t>(params_.patch_width) * (params_.patch_height + 1));
-  src_.resize(static_cast<std::size_t>(params_.patch_width) + 1);
+  src_.resize(std::max<std::size_t>(16, static_cast<std::size_t>(params_.patch_width) + 1));
 }
 
 void DepthProblem::Set(const Vec2& x_left, const SE3& T_obs_virtual) {
@@ -62,7 +62,20 @@ bool DepthProblem::Patch(const cv::Mat& img, const Vec2& x, double* out) const {
   const __m128d q1v = _mm_set1_pd(q1), q2v = _mm_set1_pd(q2), q3v = _mm_set1_pd(q3), q4v = _mm_set1_pd(q4);
   for (int y = 0; y <= h; ++y) {
     const uint8_t* a = img.ptr<uint8_t>(r0 + y) + c0;
-    for (int k = 0; k <= w; ++k) src[k] = a[k];
+    if (w + 1 <= 16 && c0 + 16 <= img.cols) {
+      // 16 source bytes (the row lies inside the image) widened to doubles with SSE2.
+      const __m128i z = _mm_setzero_si128();
+      const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(a));
+      const __m128i lo = _mm_unpacklo_epi8(v, z), hi = _mm_unpackhi_epi8(v, z);
+      const __m128i q[4] = {_mm_unpacklo_epi16(lo, z), _mm_unpackhi_epi16(lo, z), _mm_unpacklo_epi16(hi, z),
+                            _mm_unpackhi_epi16(hi, z)};
+      for (int j = 0; j < 4; ++j) {
+        _mm_storeu_pd(src + 4 * j, _mm_cvtepi32_pd(q[j]));
+        _mm_storeu_pd(src + 4 * j + 2, _mm_cvtepi32_pd(_mm_srli_si128(q[j], 8)));
+      }
+    } else {
+      for (int k = 0; k <= w; ++k) src[k] = a[k];
+    }
     double* o = hrow + y * w;
     int k = 0;
     for (; k + 1 < w; k += 2) {
