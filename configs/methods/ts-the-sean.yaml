@@ -9,20 +9,21 @@ trigger:
   policy: sean
   sean_scope: both
   sean:
-    # Settings the paper leaves open, chosen on tuning twins that are not reported
-    # (/work/tw/sean_rpg_desk_10s, sean_rpg_box_10s, sean_rpg_monitor_s7; results/sean/README.md
-    # section 5). Deviations from the paper's state/learning rule: idle_input_ticks, idle_decay
+    # Settings the paper leaves open, chosen on tuning twins (/work/tw/sean_rpg_desk_10s,
+    # sean_rpg_box_10s = the first 10 s of the reported rpg_desk / rpg_box twins, sean_rpg_monitor_s7,
+    # sean_mvsec_indoor_flying2_4s; results/sean/README.md section 5). Deviations from the paper's state/learning rule: idle_input_ticks, idle_decay
     # per_tick, off_counterfactual; epsilon_clock network_step is a reading of "0.001 over every
     # training time-step" (the paper's 1 ms network time-step): exploration 0.8 -> 0.01 in 0.79 s.
-    # r_idle_map 2.4 / r_idle_track 0.8 (was 1.8 / 0.6): on the 3 tuning twins TS-THE-SEAN vs esvo
-    # APE -36 %, TTR -20 %, MTR -75 %; AA-THE-SEAN vs esvo2 APE +20 % (rpg_desk +133 %), TTR -15 %,
-    # MTR -58 %; mapping more (r_idle_map 1.2-2.2) cost APE there (results/sean/README.md section 5).
+    # r_idle_map 2.0 / r_idle_track 0.6 (was 1.8 / 0.6): on the 4 tuning twins (rpg desk/box 10 s,
+    # rpg_monitor_s7, mvsec_indoor_flying2_4s; seed 1) TS-THE-SEAN vs esvo APE -6 %, TTR -17 %,
+    # MTR -18 %, AA-THE-SEAN vs esvo2 APE +19 %, TTR -11 %, MTR -30 %. r_idle_map 2.4 / 0.8 was
+    # better on the RPG twins but stops mapping on MVSEC (APE +290 % on mvsec_indoor_flying2_4s).
     network:
       idle_input_ticks: 10
     learning:
       epsilon_clock: network_step
       off_counterfactual: true
     reward:
-      r_idle_map: 2.4
-      r_idle_track: 0.8
+      r_idle_map: 2.0
+      r_idle_track: 0.6
       idle_decay: per_tick
