@@ -15,8 +15,8 @@ trigger:
     # per_tick, off_counterfactual; epsilon_clock network_step is a reading of "0.001 over every
     # training time-step" (the paper's 1 ms network time-step): exploration 0.8 -> 0.01 in 0.79 s.
     # r_idle_map 2.0 / r_idle_track 0.6 (was 1.8 / 0.6): on the 4 tuning twins (rpg desk/box 10 s,
-    # rpg_monitor_s7, mvsec_indoor_flying2_4s; seed 1) TS-THE-SEAN vs esvo APE -6 %, TTR -17 %,
-    # MTR -18 %, AA-THE-SEAN vs esvo2 APE +19 %, TTR -11 %, MTR -30 %. r_idle_map 2.4 / 0.8 was
+    # rpg_monitor_s7, mvsec_indoor_flying2_4s; seeds 1, 2) TS-THE-SEAN vs esvo APE +7 %, TTR -17 %,
+    # MTR -25 %, AA-THE-SEAN vs esvo2 APE +22 %, TTR -11 %, MTR -36 %. r_idle_map 2.4 / 0.8 was
     # better on the RPG twins but stops mapping on MVSEC (APE +290 % on mvsec_indoor_flying2_4s).
     network:
       idle_input_ticks: 10
