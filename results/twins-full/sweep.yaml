@@ -1,5 +1,5 @@
 name: twins
-binary: /work/main/build/apps/the_sean_bench
+binary: /work/lead/build/apps/the_sean_bench
 out: /work/main/results/twins-full
 seeds: 1
 threads: 1

@@ -11,7 +11,7 @@ paper_name: city04b
 sequence_path: /work/tw/full/dsec_zurich_city_04b
 gt: /work/tw/full/dsec_zurich_city_04b/groundtruth.txt
 command:
-- /work/main/build/apps/the_sean_bench
+- /work/lead/build/apps/the_sean_bench
 - run
 - /work/tw/full/dsec_zurich_city_04b
 - --method

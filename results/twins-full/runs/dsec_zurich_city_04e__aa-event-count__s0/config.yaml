@@ -84,7 +84,7 @@ tracking:
   max_iterations: 10
   huber_threshold: 50
   solver: esvo_minibatch
-  motion_prior: zero
+  motion_prior: constant_velocity
   min_valid_fraction: 0.1
   min_points: 300
   border_px: 1
@@ -137,6 +137,7 @@ trigger:
       epsilon_clock: decision
       reward_scale: 4
       q_zero: -1
+      off_counterfactual: false
     reward:
       normalize: true
       norm_rate: 0.01

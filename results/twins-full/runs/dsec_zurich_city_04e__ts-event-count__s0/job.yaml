@@ -11,7 +11,7 @@ paper_name: city04e
 sequence_path: /work/tw/full/dsec_zurich_city_04e
 gt: /work/tw/full/dsec_zurich_city_04e/groundtruth.txt
 command:
-- /work/main/build/apps/the_sean_bench
+- /work/lead/build/apps/the_sean_bench
 - run
 - /work/tw/full/dsec_zurich_city_04e
 - --method
