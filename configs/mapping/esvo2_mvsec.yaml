@@ -46,7 +46,10 @@ mapping:
   bm_step: 1
   bm_zncc_threshold: 0.1
   bm_subpixel: true          # not ESVO2: results/mapping/README.md
-  aa_sort_recency: true      # not ESVO2 (sample contour pixels newest first, not by count): results/mapping/README.md
+  # aa_sort_recency (contour pixels newest first) raises within-10 % with GT poses (94.9 -> 96.7 %)
+  # but made the full-twin pipeline worse on all three indoor_flying twins (APE 5.8/5.7/5.6 ->
+  # 6.3/8.3/10.1 cm, results/twins-full-head), so MVSEC keeps ESVO2's count order.
+  aa_sort_recency: false
   sgm:
     num_disparities: 48
     block_size: 11
