@@ -11,7 +11,11 @@ line=$(sed -n "${k}p" "$tsv")
 if [[ -z $line ]]; then echo "run_job: $tsv has no job $k" >&2; exit 2; fi
 IFS=$'\t' read -r idx id dir cmd <<<"$line"
 if [[ $idx != "$k" ]]; then echo "run_job: $tsv line $k holds job $idx" >&2; exit 2; fi
-if [[ -f $dir/metrics.csv ]]; then echo "skip  $id (finished)"; exit 0; fi
+if [[ -f $dir/metrics.csv ]]; then
+  # A finished job may still hold the status temporary of an attempt interrupted after its run.
+  rm -f "$dir"/status.tmp.*
+  echo "skip  $id (finished)"; exit 0
+fi
 mkdir -p "$dir"
 # Leftovers of an interrupted attempt (temporary files of atomic writes, old status).
 rm -f "$dir"/*.tmp.* "$dir/status"
@@ -22,6 +26,8 @@ t1=$(date +%s.%N)
 if [[ $rc -eq 0 && ! -f $dir/metrics.csv ]]; then
   echo "run_job: exit 0 but no metrics.csv in $dir" >>"$dir/log.txt"; rc=3
 fi
+# An interrupt between writing the status temporary and renaming it must not leave it behind.
+trap 'rm -f "$dir/status.tmp.$$"; exit 130' INT TERM
 wall=$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.3f", b - a }')
 printf 'exit_code: %d\nwall_s: %s\nhost: %s\nfinished: %s\n' "$rc" "$wall" "$(hostname)" "$(date -Is)" \
   >"$dir/status.tmp.$$" && mv -f "$dir/status.tmp.$$" "$dir/status"
