@@ -1,7 +1,7 @@
 name: twins-head
 binary: /work/lead2/build/apps/the_sean_bench
 out: /work/main/results/twins-full-head
-seeds: 1
+seeds: 2
 threads: 1
 sequences:
 - name: dsec_zurich_city_04b
@@ -31,6 +31,3 @@ methods:
   method: aa-the-sean
 - name: esvo2
   method: esvo2
-# Re-run after the first pass: the 6 MVSEC esvo2 / aa-the-sean jobs, after configs/mapping/esvo2_mvsec.yaml
-# switched aa_sort_recency back off (the first pass had it on: esvo2 APE 6.3 / 8.3 / 10.1 cm on
-# indoor_flying1/2/3; off: 5.8 / 5.7 / 5.6 cm). The binary is the one of the final commit.
