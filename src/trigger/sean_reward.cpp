@@ -9,6 +9,21 @@ double IdleFactor(const SeanRewardOptions& o, double gamma, int64_t idle_ticks) 
   if (o.idle_decay == SeanIdleDecay::kOnce) return gamma;
   return std::pow(gamma, static_cast<double>(idle_ticks));
 }
+
+/// The OFF reward of both agents: IdleFactor * N(t_last) - lambda_e N_e + R_idle.
+double IdleReward(const SeanRewardOptions& o, double gamma, int64_t idle_ticks, double last, double e,
+                  double r_idle) {
+  return IdleFactor(o, gamma, idle_ticks) * last - o.lambda_e * e + r_idle;
+}
+
+/// N_e as Compute would normalise it at this tick, leaving the running mean `ne` unchanged.
+double PeekNormE(const SeanRewardOptions& o, const RunningMean& ne, int64_t n_e) {
+  const double e = static_cast<double>(n_e);
+  if (!o.normalize) return e;
+  RunningMean m = ne;
+  m.Add(e);
+  return m.Normalize(e);
+}
 }  // namespace
 
 SeanMapReward::SeanMapReward(const SeanRewardOptions& options)
@@ -60,19 +75,14 @@ double SeanMapReward::Compute(bool init_phase, bool executed, const TickOutcome&
   }
   ++idle_;
   const double last = o_.normalize ? bm_.Normalize(bm_last_) : bm_last_;
-  return IdleFactor(o_, o_.gamma_map, idle_) * last - o_.lambda_e * e + o_.r_idle_map;
+  return IdleReward(o_, o_.gamma_map, idle_, last, e, o_.r_idle_map);
 }
 
 double SeanMapReward::OffReward(bool init_phase, int64_t n_e) const {
   if (init_phase) return -o_.alpha;
-  double e = static_cast<double>(n_e);
-  if (o_.normalize) {
-    RunningMean ne = ne_;
-    ne.Add(e);
-    e = ne.Normalize(e);
-  }
+  const double e = PeekNormE(o_, ne_, n_e);
   const double last = o_.normalize ? bm_.Normalize(bm_last_) : bm_last_;
-  return IdleFactor(o_, o_.gamma_map, idle_ + 1) * last - o_.lambda_e * e + o_.r_idle_map;
+  return IdleReward(o_, o_.gamma_map, idle_ + 1, last, e, o_.r_idle_map);
 }
 
 SeanTrackReward::SeanTrackReward(const SeanRewardOptions& options)
@@ -102,18 +112,13 @@ double SeanTrackReward::Compute(bool executed, const TickOutcome& out, int64_t n
   }
   ++idle_;
   const double last = o_.normalize ? it_.Normalize(i_last_) : i_last_;
-  return IdleFactor(o_, o_.gamma_track, idle_) * last - o_.lambda_e * e + o_.r_idle_track;
+  return IdleReward(o_, o_.gamma_track, idle_, last, e, o_.r_idle_track);
 }
 
 double SeanTrackReward::OffReward(int64_t n_e) const {
-  double e = static_cast<double>(n_e);
-  if (o_.normalize) {
-    RunningMean ne = ne_;
-    ne.Add(e);
-    e = ne.Normalize(e);
-  }
+  const double e = PeekNormE(o_, ne_, n_e);
   const double last = o_.normalize ? it_.Normalize(i_last_) : i_last_;
-  return IdleFactor(o_, o_.gamma_track, idle_ + 1) * last - o_.lambda_e * e + o_.r_idle_track;
+  return IdleReward(o_, o_.gamma_track, idle_ + 1, last, e, o_.r_idle_track);
 }
 
 }  // namespace the_sean
