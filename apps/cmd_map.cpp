@@ -90,22 +90,12 @@ CommandFn AddMapCommand(CLI::App& app) {
     const std::string twin_dir = a->twin.empty() ? TwinDirOf(a->seq) : a->twin;
     TSB_ENSURE(FileExists(JoinPath(twin_dir, "twin.yaml")), UsageError,
                "map scores against a digital twin's exact depth: no twin.yaml in {} (use --twin)", twin_dir);
-    const TwinGroundTruth twin = LoadTwinGroundTruth(twin_dir);
+    const auto twin = std::make_shared<const TwinGroundTruth>(LoadTwinGroundTruth(twin_dir));
     const ResolvedConfig cfg = ResolveRunOptions(a->method, DatasetFamily(seq.format), a->configs, a->sets);
     const RunOptions& o = cfg.options;
 
-    // Ground-truth poses of the rectified left camera (the pipeline's convention).
-    const bool twin_poses = a->poses == "twin";
-    Trajectory gt_rect;
-    if (!twin_poses) gt_rect = ReadTum(a->poses).RightMultiplied(seq.rig.T_left_rectleft());
-    auto pose_at = [&](int64_t t, SE3* T) -> bool {
-      if (twin_poses) {
-        if (t < twin.t_begin_ns() || t > twin.t_end_ns()) return false;
-        *T = twin.PoseRectLeft(t);
-        return true;
-      }
-      return gt_rect.Interpolate(t, T);
-    };
+    const GtPoseFn pose_at =
+        a->poses == "twin" ? TwinRectLeftPoses(twin) : TrajectoryRectLeftPoses(ReadTum(a->poses), seq.rig);
 
     std::unique_ptr<StereoEventSource> src = seq.OpenEvents();
     const int64_t t_first = std::max(src->left_info().t_begin_ns, src->right_info().t_begin_ns);
@@ -182,7 +172,7 @@ CommandFn AddMapCommand(CLI::App& app) {
         cv::Mat depth;
         {
           ScopedStage s(&timer, "gt_depth");
-          twin.RenderRectifiedDepth(ref.t_ns, &depth);
+          twin->RenderRectifiedDepth(ref.t_ns, &depth);
         }
         eval.Add(ref.t_ns, ref.points_ref, depth, seq.rig.P_left);
         if (!a->points_csv.empty()) AppendPointsCsv(ref, depth, seq.rig.P_left, &points_csv);

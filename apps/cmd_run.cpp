@@ -114,16 +114,10 @@ CommandFn AddRunCommand(CLI::App& app) {
       control.oracle_track_init = a->oracle == "track-init" || a->oracle == "both";
       const std::string twin_dir = TwinDirOf(seq_path);
       if (!twin_dir.empty() && FileExists(JoinPath(twin_dir, "twin.yaml"))) {
-        auto twin = std::make_shared<TwinGroundTruth>(LoadTwinGroundTruth(twin_dir));
-        control.oracle_pose = [twin](int64_t t, SE3* T) {
-          if (t < twin->t_begin_ns() || t > twin->t_end_ns()) return false;
-          *T = twin->PoseRectLeft(t);
-          return true;
-        };
+        control.oracle_pose = TwinRectLeftPoses(std::make_shared<const TwinGroundTruth>(LoadTwinGroundTruth(twin_dir)));
       } else {
         TSB_ENSURE(seq.gt.has_value(), UsageError, "--oracle {} needs ground truth (--gt) or a digital twin", a->oracle);
-        auto gt_rect = std::make_shared<Trajectory>(seq.gt->RightMultiplied(seq.rig.T_left_rectleft()));
-        control.oracle_pose = [gt_rect](int64_t t, SE3* T) { return gt_rect->Interpolate(t, T); };
+        control.oracle_pose = TrajectoryRectLeftPoses(*seq.gt, seq.rig);
       }
     }
 

@@ -6,9 +6,14 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 
+#include "the_sean/events/sim/twin.hpp"
+#include "the_sean/geometry/stereo_rig.hpp"
+#include "the_sean/geometry/trajectory.hpp"
 #include "the_sean/util/fs.hpp"
 
 namespace the_sean::apps {
@@ -20,6 +25,23 @@ inline std::string TwinDirOf(const std::string& seq) {
   if (DirExists(seq)) return seq;
   const std::size_t slash = seq.find_last_of('/');
   return slash == std::string::npos ? std::string(".") : seq.substr(0, slash);
+}
+
+/// Ground-truth poses of the rectified left camera, T_gtworld_rectleft(t) (the pipeline's
+/// convention), as a pose function that returns false where there is no ground truth.
+using GtPoseFn = std::function<bool(int64_t, SE3*)>;
+/// From a twin's exact motion (its simulated span).
+inline GtPoseFn TwinRectLeftPoses(std::shared_ptr<const TwinGroundTruth> twin) {
+  return [twin](int64_t t, SE3* T) {
+    if (t < twin->t_begin_ns() || t > twin->t_end_ns()) return false;
+    *T = twin->PoseRectLeft(t);
+    return true;
+  };
+}
+/// Interpolated from a trajectory of the raw left camera, T_world_left (TUM ground truth).
+inline GtPoseFn TrajectoryRectLeftPoses(const Trajectory& T_world_left, const StereoRig& rig) {
+  auto rect = std::make_shared<const Trajectory>(T_world_left.RightMultiplied(rig.T_left_rectleft()));
+  return [rect](int64_t t, SE3* T) { return rect->Interpolate(t, T); };
 }
 
 CommandFn AddEvalCommand(CLI::App& app);
