@@ -10,6 +10,7 @@
 
 #include "camera_stream.hpp"
 #include "hdf5_util.hpp"
+#include "pair_writer.hpp"
 #include "temp_file.hpp"
 #include "the_sean/events/writers.hpp"
 #include "the_sean/geometry/calibration_io.hpp"
@@ -152,24 +153,16 @@ void WriteRectifyMap(TempFile* out, const CameraIntrinsics& cam, const Mat3& R_r
   if (!file.Reset()) TSB_THROW(IoError, "{}: cannot finish the HDF5 file (disk full?)", out->final_path());
 }
 
-class DsecWriter final : public StereoEventWriter {
+class DsecWriter final : public internal::PairWriter<DsecCameraWriter> {
  public:
   DsecWriter(const std::string& dir, const StereoRig& rig, const DsecWriteOptions& o)
-      : dir_(dir), rig_(rig), options_(o),
-        left_(JoinPath(dir, "events/left/events.h5"), rig.left, o),
-        right_(JoinPath(dir, "events/right/events.h5"), rig.right, o) {}
-
-  void Append(const StereoEvents& events) override {
-    TSB_ENSURE(!closed_, InternalError, "{}: Append after Close", dir_);
-    left_.Append(events.left);
-    right_.Append(events.right);
+      : PairWriter(dir), dir_(dir), rig_(rig), options_(o) {
+    left_ = std::make_unique<DsecCameraWriter>(JoinPath(dir, "events/left/events.h5"), rig.left, o);
+    right_ = std::make_unique<DsecCameraWriter>(JoinPath(dir, "events/right/events.h5"), rig.right, o);
   }
 
-  void Close() override {
-    if (closed_) return;
-    closed_ = true;
-    left_.Finish();
-    right_.Finish();
+ private:
+  void Complete() override {
     TempFile map_left(JoinPath(dir_, "events/left/rectify_map.h5"));
     TempFile map_right(JoinPath(dir_, "events/right/rectify_map.h5"));
     if (options_.write_rectify_map) {
@@ -181,16 +174,13 @@ class DsecWriter final : public StereoEventWriter {
       map_left.Commit();
       map_right.Commit();
     }
-    left_.Commit();
-    right_.Commit();
+    left_->Commit();
+    right_->Commit();
   }
 
- private:
   std::string dir_;
   StereoRig rig_;
   DsecWriteOptions options_;
-  DsecCameraWriter left_, right_;
-  bool closed_ = false;
 };
 
 }  // namespace

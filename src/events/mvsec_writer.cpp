@@ -8,6 +8,7 @@
 
 #include "camera_stream.hpp"
 #include "hdf5_util.hpp"
+#include "pair_writer.hpp"
 #include "temp_file.hpp"
 #include "the_sean/events/writers.hpp"
 #include "the_sean/geometry/calibration_io.hpp"
@@ -48,13 +49,17 @@ class MvsecCameraBuffer {
     if (rows_.size() >= 4 * 16 * kChunkRows) Flush();
   }
 
-  void Flush() {
-    dset_.Append(rows_.data(), rows_.size() / 4);
-    rows_.clear();
-  }
+  /// Writes the buffered rows.
+  void Finish() { Flush(); }
   void Close() { dset_.Close(); }
 
  private:
+  void Flush() {
+    h5::Lock lock(h5::Mutex());
+    dset_.Append(rows_.data(), rows_.size() / 4);
+    rows_.clear();
+  }
+
   std::string path_;
   int width_, height_;
   h5::AppendableDataset dset_;
@@ -63,10 +68,11 @@ class MvsecCameraBuffer {
   int64_t last_t_ns_ = std::numeric_limits<int64_t>::min();
 };
 
-class MvsecWriter final : public StereoEventWriter {
+class MvsecWriter final : public internal::PairWriter<MvsecCameraBuffer> {
  public:
   MvsecWriter(const std::string& dir, const std::string& name, const StereoRig& rig)
-      : dir_(dir), name_(name), rig_(rig), tmp_(JoinPath(dir, name + "_data.hdf5")) {
+      : PairWriter(JoinPath(dir, name + "_data.hdf5")), dir_(dir), name_(name), rig_(rig),
+        tmp_(JoinPath(dir, name + "_data.hdf5")) {
     h5::Lock lock(h5::Mutex());
     file_ = h5::CreateFile(tmp_.path());
     left_ = std::make_unique<MvsecCameraBuffer>(file_.get(), tmp_.final_path(), "davis/left/events", rig.left);
@@ -80,20 +86,11 @@ class MvsecWriter final : public StereoEventWriter {
     file_.Reset();
   }
 
-  void Append(const StereoEvents& events) override {
-    TSB_ENSURE(!closed_, InternalError, "{}: Append after Close", tmp_.final_path());
-    h5::Lock lock(h5::Mutex());
-    left_->Append(events.left);
-    right_->Append(events.right);
-  }
-
-  void Close() override {
-    if (closed_) return;
-    closed_ = true;
+ private:
+  /// Both cameras are flushed (Finish); their datasets are closed here, then the shared file.
+  void Complete() override {
     {
       h5::Lock lock(h5::Mutex());
-      left_->Flush();
-      right_->Flush();
       left_->Close();
       right_->Close();
       if (!file_.Reset()) TSB_THROW(IoError, "{}: cannot finish the HDF5 file (disk full?)", tmp_.final_path());
@@ -102,13 +99,10 @@ class MvsecWriter final : public StereoEventWriter {
     tmp_.Commit();
   }
 
- private:
   std::string dir_, name_;
   StereoRig rig_;
   TempFile tmp_;
   h5::Handle file_;
-  std::unique_ptr<MvsecCameraBuffer> left_, right_;
-  bool closed_ = false;
 };
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "camera_stream.hpp"
+#include "pair_writer.hpp"
 #include "temp_file.hpp"
 #include "the_sean/events/writers.hpp"
 #include "the_sean/geometry/calibration_io.hpp"
@@ -115,33 +116,22 @@ class RpgCameraWriter {
   int64_t last_t_ns_ = std::numeric_limits<int64_t>::min();
 };
 
-class RpgWriter final : public StereoEventWriter {
+class RpgWriter final : public internal::PairWriter<RpgCameraWriter> {
  public:
-  RpgWriter(const std::string& dir, const StereoRig& rig)
-      : dir_(dir), rig_(rig), left_(JoinPath(dir, "events_left.txt"), rig.left),
-        right_(JoinPath(dir, "events_right.txt"), rig.right) {}
-
-  void Append(const StereoEvents& events) override {
-    TSB_ENSURE(!closed_, InternalError, "{}: Append after Close", dir_);
-    left_.Append(events.left);
-    right_.Append(events.right);
-  }
-
-  void Close() override {
-    if (closed_) return;
-    closed_ = true;
-    left_.Finish();
-    right_.Finish();
-    WriteEsvoCalibration(rig_, JoinPath(dir_, "calib/left.yaml"), JoinPath(dir_, "calib/right.yaml"));
-    left_.Commit();
-    right_.Commit();
+  RpgWriter(const std::string& dir, const StereoRig& rig) : PairWriter(dir), dir_(dir), rig_(rig) {
+    left_ = std::make_unique<RpgCameraWriter>(JoinPath(dir, "events_left.txt"), rig.left);
+    right_ = std::make_unique<RpgCameraWriter>(JoinPath(dir, "events_right.txt"), rig.right);
   }
 
  private:
+  void Complete() override {
+    WriteEsvoCalibration(rig_, JoinPath(dir_, "calib/left.yaml"), JoinPath(dir_, "calib/right.yaml"));
+    left_->Commit();
+    right_->Commit();
+  }
+
   std::string dir_;
   StereoRig rig_;
-  RpgCameraWriter left_, right_;
-  bool closed_ = false;
 };
 
 }  // namespace
