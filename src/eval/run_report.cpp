@@ -122,8 +122,9 @@ void DecisionsCsvWriter::Write(const TickRecord& r) {
       o.tracked ? fmt::format("{:.6g}", o.i_track) : "", o.initializing ? std::to_string(o.n_sgm) : "",
       (o.mapped && !o.initializing) ? std::to_string(o.n_bm) : "",
       (o.mapped && !o.initializing) ? std::to_string(r.estimator.mapping.n_fused) : "", r.estimator.map_size,
-      Num(d.q_map_on, 6), Num(d.q_map_off, 6), Num(d.q_track_on, 6), Num(d.q_track_off, 6), Num(d.epsilon_map, 4),
-      Num(d.epsilon_track, 4), Num(l.reward_map, 6), Num(l.reward_track, 6), Num(l.loss_map, 6), Num(l.loss_track, 6));
+      Num(d.map_agent.q_on, 6), Num(d.map_agent.q_off, 6), Num(d.track_agent.q_on, 6), Num(d.track_agent.q_off, 6),
+      Num(d.map_agent.epsilon, 4), Num(d.track_agent.epsilon, 4), Num(l.map_agent.reward, 6),
+      Num(l.track_agent.reward, 6), Num(l.map_agent.loss, 6), Num(l.track_agent.loss, 6));
   if (std::fputs(line.c_str(), f_) < 0) TSB_THROW(IoError, "cannot write '{}' (disk full?)", path_);
 }
 

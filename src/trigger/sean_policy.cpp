@@ -22,13 +22,15 @@ SeanPolicy::SeanPolicy(const SeanOptions& options, SeanScope scope, const FixedR
   CheckOptions(options_, "trigger.sean");
   counter_ = std::make_unique<SeanInputLayout>(options_.network, context.sensor_width, context.sensor_height);
   if (ScopeMaps(scope_)) {
-    map_ = std::make_unique<SeanAgent>(options_.network, options_.learning, context.sensor_width,
-                                       context.sensor_height, HashKeys(context.seed, kMapStream));
+    map_.agent = std::make_unique<SeanAgent>(options_.network, options_.learning, context.sensor_width,
+                                             context.sensor_height, HashKeys(context.seed, kMapStream));
   }
   if (ScopeTracks(scope_)) {
-    track_ = std::make_unique<SeanAgent>(options_.network, options_.learning, context.sensor_width,
-                                         context.sensor_height, HashKeys(context.seed, kTrackStream));
+    track_.agent = std::make_unique<SeanAgent>(options_.network, options_.learning, context.sensor_width,
+                                               context.sensor_height, HashKeys(context.seed, kTrackStream));
   }
+  map_.max_idle_ticks = options_.max_idle_ticks_map;
+  track_.max_idle_ticks = options_.max_idle_ticks_track;
 }
 
 double SeanPolicy::IdleInput(int64_t idle_ticks) const {
@@ -45,12 +47,38 @@ void SeanPolicy::Account(const SeanAgent& a) {
   }
 }
 
+bool SeanPolicy::DecideAgent(Slot* slot, const std::shared_ptr<SeanCounts>& counts, int64_t tick_index,
+                             AgentDecisionInfo* info) {
+  SeanAgent& agent = *slot->agent;
+  const bool force = slot->max_idle_ticks > 0 && slot->idle >= slot->max_idle_ticks;
+  const SeanAgentDecision a = agent.Decide(agent.MakeState(counts, IdleInput(slot->idle)), force);
+  info->q_on = a.q_on;
+  info->q_off = a.q_off;
+  info->epsilon = a.epsilon;
+  info->explored = a.explored;
+  slot->tick = tick_index;
+  Account(agent);
+  return a.on;
+}
+
+bool SeanPolicy::Awaits(const Slot& slot, int64_t tick_index) {
+  return slot.agent && slot.tick >= 0 && slot.tick == tick_index;
+}
+
+void SeanPolicy::Learn(Slot* slot, double r, bool executed, double r_off, AgentLearningInfo* info) {
+  slot->agent->Reward(r, executed, r_off);
+  info->reward = r;
+  info->loss = slot->agent->last_loss();
+  slot->idle = executed ? 0 : slot->idle + 1;
+  slot->tick = -1;
+}
+
 TriggerDecision SeanPolicy::Decide(const TickInput& in) {
   TriggerDecision d = fixed_.Decide(in);
-  map_tick_ = track_tick_ = -1;
-  if (map_) d.map = false;
-  if (track_) d.track = false;
-  if (!map_ && !track_) return d;
+  map_.tick = track_.tick = -1;
+  if (map_.agent) d.map = false;
+  if (track_.agent) d.track = false;
+  if (!map_.agent && !track_.agent) return d;
   if (in.initialized != was_initialized_) track_reward_.ResetLast();  // (re-)initialised or lost
   was_initialized_ = in.initialized;
   if (in.events_in_tick == 0) return d;
@@ -70,53 +98,27 @@ TriggerDecision SeanPolicy::Decide(const TickInput& in) {
     counts->offset.assign(1, 0);
   }
 
-  if (map_) {
-    const bool force = options_.max_idle_ticks_map > 0 && idle_map_ >= options_.max_idle_ticks_map;
-    const SeanAgentDecision a = map_->Decide(map_->MakeState(counts, IdleInput(idle_map_)), force);
-    d.map = a.on;
-    d.q_map_on = a.q_on;
-    d.q_map_off = a.q_off;
-    d.epsilon_map = a.epsilon;
-    d.explored_map = a.explored;
-    map_tick_ = in.tick_index;
+  if (map_.agent) {
+    d.map = DecideAgent(&map_, counts, in.tick_index, &d.map_agent);
     map_init_phase_ = !in.initialized;
-    Account(*map_);
   }
-  if (track_ && in.initialized) {
-    const bool force = options_.max_idle_ticks_track > 0 && idle_track_ >= options_.max_idle_ticks_track;
-    const SeanAgentDecision a = track_->Decide(track_->MakeState(counts, IdleInput(idle_track_)), force);
-    d.track = a.on;
-    d.q_track_on = a.q_on;
-    d.q_track_off = a.q_off;
-    d.epsilon_track = a.epsilon;
-    d.explored_track = a.explored;
-    track_tick_ = in.tick_index;
-    Account(*track_);
-  }
+  if (track_.agent && in.initialized) d.track = DecideAgent(&track_, counts, in.tick_index, &d.track_agent);
   return d;
 }
 
 TickLearning SeanPolicy::Observe(const TickInput& in, const TriggerDecision&, const TickOutcome& outcome) {
   TickLearning l;
-  if (map_ && map_tick_ >= 0 && map_tick_ == in.tick_index) {
+  if (Awaits(map_, in.tick_index)) {
     const bool executed = outcome.mapped;
     const double r_off = map_reward_.OffReward(map_init_phase_, in.n_active_window);
     const double r = map_reward_.Compute(map_init_phase_, executed, outcome, in.n_active_window);
-    map_->Reward(r, executed, r_off);
-    l.reward_map = r;
-    l.loss_map = map_->last_loss();
-    idle_map_ = executed ? 0 : idle_map_ + 1;
-    map_tick_ = -1;
+    Learn(&map_, r, executed, r_off, &l.map_agent);
   }
-  if (track_ && track_tick_ >= 0 && track_tick_ == in.tick_index) {
+  if (Awaits(track_, in.tick_index)) {
     const bool executed = outcome.tracked;
     const double r_off = track_reward_.OffReward(in.n_active_window);
     const double r = track_reward_.Compute(executed, outcome, in.n_active_window);
-    track_->Reward(r, executed, r_off);
-    l.reward_track = r;
-    l.loss_track = track_->last_loss();
-    idle_track_ = executed ? 0 : idle_track_ + 1;
-    track_tick_ = -1;
+    Learn(&track_, r, executed, r_off, &l.track_agent);
   }
   return l;
 }

@@ -59,6 +59,35 @@ TriggerOptions SeanTriggerOptions(SeanScope scope) {
   return o;
 }
 
+/// Runs `ticks` initialised ticks of a fresh Driver(drv_seed) through `p` with an estimator that
+/// executes nothing (TickOutcome{}); check(k, in, d, l) after tick k's Observe.
+template <class Check>
+void RunNothingExecuted(SeanPolicy* p, uint64_t drv_seed, int ticks, Check check) {
+  Driver drv(drv_seed);
+  for (int k = 0; k < ticks; ++k) {
+    const TickInput in = drv.Next(true);
+    const TriggerDecision d = p->Decide(in);
+    const TickLearning l = p->Observe(in, d, TickOutcome{});
+    check(k, in, d, l);
+  }
+}
+
+/// Decision and learning diagnostics of one agent: finite where SEAN took the decision (the loss
+/// from the second decision on, once the first transition completed), else NaN and the decision
+/// of the fixed-rate policy.
+void ExpectAgentRow(const char* agent, int k, bool sean, bool action, bool fixed_action, const AgentDecisionInfo& d,
+                    const AgentLearningInfo& l) {
+  SCOPED_TRACE(::testing::Message() << agent << " agent, tick " << k);
+  if (sean) {
+    EXPECT_TRUE(std::isfinite(d.q_on) && std::isfinite(d.q_off) && std::isfinite(d.epsilon));
+  } else {
+    EXPECT_EQ(action, fixed_action);
+    EXPECT_TRUE(std::isnan(d.q_on));
+  }
+  EXPECT_EQ(std::isfinite(l.reward), sean);
+  EXPECT_EQ(std::isfinite(l.loss), sean && k >= 1);
+}
+
 TEST(SeanPolicy, FactoryAndScopes) {
   PolicyContext ctx{64, 48, 1};
   for (SeanScope scope : {SeanScope::kBoth, SeanScope::kMap, SeanScope::kTrack, SeanScope::kNone}) {
@@ -73,24 +102,9 @@ TEST(SeanPolicy, FactoryAndScopes) {
       const TriggerDecision f = fixed.Decide(in);
       const bool sean_map = scope == SeanScope::kBoth || scope == SeanScope::kMap;
       const bool sean_track = scope == SeanScope::kBoth || scope == SeanScope::kTrack;
-      if (sean_map) {
-        EXPECT_TRUE(std::isfinite(d.q_map_on) && std::isfinite(d.q_map_off) && std::isfinite(d.epsilon_map));
-      } else {
-        EXPECT_EQ(d.map, f.map) << k;
-        EXPECT_TRUE(std::isnan(d.q_map_on));
-      }
-      if (sean_track) {
-        EXPECT_TRUE(std::isfinite(d.q_track_on) && std::isfinite(d.epsilon_track));
-      } else {
-        EXPECT_EQ(d.track, f.track) << k;
-        EXPECT_TRUE(std::isnan(d.q_track_on));
-      }
       const TickLearning l = p->Observe(in, d, Executed(d, true));
-      EXPECT_EQ(std::isfinite(l.reward_map), sean_map);
-      EXPECT_EQ(std::isfinite(l.reward_track), sean_track);
-      // training starts once the first transition completed (second decision)
-      EXPECT_EQ(std::isfinite(l.loss_map), sean_map && k >= 1) << k;
-      EXPECT_EQ(std::isfinite(l.loss_track), sean_track && k >= 1) << k;
+      ExpectAgentRow("map", k, sean_map, d.map, f.map, d.map_agent, l.map_agent);
+      ExpectAgentRow("track", k, sean_track, d.track, f.track, d.track_agent, l.track_agent);
     }
   }
 }
@@ -103,21 +117,21 @@ TEST(SeanPolicy, EmptyTicksAndInitialisation) {
   TickInput in = drv.Next(false, true);
   TriggerDecision d = p.Decide(in);
   EXPECT_FALSE(d.map || d.track);
-  EXPECT_TRUE(std::isnan(d.q_map_on) && std::isnan(d.q_track_on));
+  EXPECT_TRUE(std::isnan(d.map_agent.q_on) && std::isnan(d.track_agent.q_on));
   TickLearning l = p.Observe(in, d, TickOutcome{});
-  EXPECT_TRUE(std::isnan(l.reward_map) && std::isnan(l.reward_track));
+  EXPECT_TRUE(std::isnan(l.map_agent.reward) && std::isnan(l.track_agent.reward));
   // not initialised: only the mapping agent decides (the initialisation attempt)
   for (int k = 0; k < 5; ++k) {
     in = drv.Next(false);
     d = p.Decide(in);
-    EXPECT_TRUE(std::isfinite(d.q_map_on));
+    EXPECT_TRUE(std::isfinite(d.map_agent.q_on));
     EXPECT_FALSE(d.track);
-    EXPECT_TRUE(std::isnan(d.q_track_on));
+    EXPECT_TRUE(std::isnan(d.track_agent.q_on));
     l = p.Observe(in, d, Executed(d, false));
-    EXPECT_TRUE(std::isfinite(l.reward_map));
-    EXPECT_TRUE(std::isnan(l.reward_track));
+    EXPECT_TRUE(std::isfinite(l.map_agent.reward));
+    EXPECT_TRUE(std::isnan(l.track_agent.reward));
     if (!d.map) {
-      EXPECT_DOUBLE_EQ(l.reward_map, -SeanRewardOptions{}.alpha);
+      EXPECT_DOUBLE_EQ(l.map_agent.reward, -SeanRewardOptions{}.alpha);
     }
   }
   EXPECT_EQ(p.track_agent()->training_steps(), 0);
@@ -130,15 +144,11 @@ TEST(SeanPolicy, RewardFollowsTheExecutedAction) {
   SeanOptions so = SeanTriggerOptions(SeanScope::kMap).sean;
   so.reward.normalize = false;
   SeanPolicy p(so, SeanScope::kMap, FixedRateOptions{}, ctx);
-  Driver drv(5);
-  for (int k = 0; k < 20; ++k) {
-    const TickInput in = drv.Next(true);
-    const TriggerDecision d = p.Decide(in);
-    TickOutcome o;  // the estimator ran nothing (e.g. busy): the stored action is OFF
-    const TickLearning l = p.Observe(in, d, o);
+  // the estimator ran nothing (e.g. busy): the stored action is OFF
+  RunNothingExecuted(&p, 5, 20, [&](int k, const TickInput& in, const TriggerDecision&, const TickLearning& l) {
     // OFF reward, no valid mapping ever: 0 - lambda_e N_e + R_idle
-    EXPECT_DOUBLE_EQ(l.reward_map, -so.reward.lambda_e * in.n_active_window + so.reward.r_idle_map) << k;
-  }
+    EXPECT_DOUBLE_EQ(l.map_agent.reward, -so.reward.lambda_e * in.n_active_window + so.reward.r_idle_map) << k;
+  });
   for (std::size_t i = 0; i < p.map_agent()->replay().size(); ++i) EXPECT_EQ(p.map_agent()->replay().at(i).action, 0);
 }
 
@@ -149,18 +159,14 @@ TEST(SeanPolicy, MaxIdleSafetyRuleIsOffByDefaultAndForcesWhenSet) {
   EXPECT_EQ(so.max_idle_ticks_track, 0);
   so.max_idle_ticks_map = 3;
   SeanPolicy p(so, SeanScope::kMap, FixedRateOptions{}, ctx);
-  Driver drv(6);
   // The estimator never executes a mapping, so the idle count only grows: from the fourth
   // decision on every decision is forced ON (and not counted as exploration).
-  for (int k = 0; k < 20; ++k) {
-    const TickInput in = drv.Next(true);
-    const TriggerDecision d = p.Decide(in);
+  RunNothingExecuted(&p, 6, 20, [](int k, const TickInput&, const TriggerDecision& d, const TickLearning&) {
     if (k >= 3) {
       EXPECT_TRUE(d.map) << k;
-      EXPECT_FALSE(d.explored_map) << k;
+      EXPECT_FALSE(d.map_agent.explored) << k;
     }
-    p.Observe(in, d, TickOutcome{});
-  }
+  });
 }
 
 TEST(SeanPolicy, IdleInputEntersTheState) {
@@ -168,12 +174,8 @@ TEST(SeanPolicy, IdleInputEntersTheState) {
   SeanOptions so = SeanTriggerOptions(SeanScope::kMap).sean;
   so.network.idle_input_ticks = 5;
   SeanPolicy p(so, SeanScope::kMap, FixedRateOptions{}, ctx);
-  Driver drv(2);
-  for (int k = 0; k < 8; ++k) {  // nothing is ever executed: k idle ticks at decision k
-    const TickInput in = drv.Next(true);
-    const TriggerDecision d = p.Decide(in);
-    p.Observe(in, d, TickOutcome{});
-  }
+  // nothing is ever executed: k idle ticks at decision k
+  RunNothingExecuted(&p, 2, 8, [](int, const TickInput&, const TriggerDecision&, const TickLearning&) {});
   const SeanReplay& r = p.map_agent()->replay();
   ASSERT_EQ(r.size(), 7u);
   for (std::size_t i = 0; i < r.size(); ++i) {
@@ -200,7 +202,7 @@ TEST(SeanPolicy, SameSeedSameDecisions) {
       const TickInput in = drv.Next(init);
       const TriggerDecision d = p->Decide(in);
       const TickLearning l = p->Observe(in, d, Executed(d, init));
-      for (double x : {double(d.map), double(d.track), d.q_map_on, d.q_track_off, l.reward_map, l.loss_track}) {
+      for (double x : {double(d.map), double(d.track), d.map_agent.q_on, d.track_agent.q_off, l.map_agent.reward, l.track_agent.loss}) {
         out.push_back(std::isnan(x) ? -12345.0 : x);
       }
     }

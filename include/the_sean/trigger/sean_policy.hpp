@@ -40,28 +40,40 @@ class SeanPolicy : public TriggerPolicy {
   TriggerDecision Decide(const TickInput& in) override;
   TickLearning Observe(const TickInput& in, const TriggerDecision& decision, const TickOutcome& outcome) override;
 
-  const SeanAgent* map_agent() const { return map_.get(); }
-  const SeanAgent* track_agent() const { return track_.get(); }
+  const SeanAgent* map_agent() const { return map_.agent.get(); }
+  const SeanAgent* track_agent() const { return track_.agent.get(); }
   const SeanCostTotals& cost() const { return cost_; }
 
  private:
+  /// One agent with its bookkeeping between Decide and Observe.
+  struct Slot {
+    std::unique_ptr<SeanAgent> agent;  ///< null if sean_scope leaves this decision to FixedRate
+    int max_idle_ticks = 0;            ///< safety rule: force ON after this many idle decisions (0 = off)
+    int64_t idle = 0;                  ///< decisions since the last executed ON
+    int64_t tick = -1;                 ///< tick of the decision awaiting Observe (-1 = none)
+  };
+
   double IdleInput(int64_t idle_ticks) const;
   void Account(const SeanAgent& a);
+  /// The agent's decision on the tick's shared counts; fills `info`, returns the action.
+  bool DecideAgent(Slot* slot, const std::shared_ptr<SeanCounts>& counts, int64_t tick_index,
+                   AgentDecisionInfo* info);
+  /// Whether the slot's agent decided on this tick and awaits its reward.
+  static bool Awaits(const Slot& slot, int64_t tick_index);
+  /// Gives the agent the reward r (and the counterfactual OFF reward r_off) of the executed action.
+  void Learn(Slot* slot, double r, bool executed, double r_off, AgentLearningInfo* info);
 
   SeanOptions options_;
   SeanScope scope_;
   FixedRatePolicy fixed_;
   std::unique_ptr<SeanInputLayout> counter_;  // turns the tick's events into counts
-  std::unique_ptr<SeanAgent> map_, track_;
+  Slot map_, track_;
   SeanMapReward map_reward_;
   SeanTrackReward track_reward_;
   SeanCostTotals cost_;
   int steps_ = 0;
-  // decisions of the current tick awaiting Observe
-  int64_t map_tick_ = -1, track_tick_ = -1;
-  bool map_init_phase_ = false;
+  bool map_init_phase_ = false;  // the mapping decision awaiting Observe was an initialisation attempt
   bool was_initialized_ = false;
-  int64_t idle_map_ = 0, idle_track_ = 0;
 };
 
 }  // namespace the_sean

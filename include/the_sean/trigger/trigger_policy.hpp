@@ -27,14 +27,18 @@ struct TickInput {
   bool initialized = false;      ///< estimator has a map and tracks (else the map action means init)
 };
 
-/// The actions, with diagnostics of learning policies (NaN where not applicable).
+/// Diagnostics of one learning agent's decision (NaN / false where not applicable).
+struct AgentDecisionInfo {
+  double q_on = 0.0 / 0.0, q_off = 0.0 / 0.0;
+  double epsilon = 0.0 / 0.0;  ///< exploration rate of the decision
+  bool explored = false;       ///< the random branch of epsilon-greedy chose the action
+};
+
+/// The actions, with diagnostics of learning policies per agent.
 struct TriggerDecision {
   bool map = false;
   bool track = false;
-  double q_map_on = 0.0 / 0.0, q_map_off = 0.0 / 0.0;
-  double q_track_on = 0.0 / 0.0, q_track_off = 0.0 / 0.0;
-  double epsilon_map = 0.0 / 0.0, epsilon_track = 0.0 / 0.0;
-  bool explored_map = false, explored_track = false;
+  AgentDecisionInfo map_agent, track_agent;
 };
 
 /// What the estimator reported for this tick (the paper's self-supervised reward inputs).
@@ -50,12 +54,15 @@ struct TickOutcome {
   bool lost = false;          ///< tracking lost -> re-initialisation
 };
 
-/// Rewards and training diagnostics written to decisions.csv (NaN where not applicable).
+/// Reward and training diagnostics of one learning agent (NaN where not applicable).
+struct AgentLearningInfo {
+  double reward = 0.0 / 0.0;  ///< reward of the executed action
+  double loss = 0.0 / 0.0;    ///< loss of the training step of this tick's decision
+};
+
+/// Rewards and training diagnostics written to decisions.csv, per agent.
 struct TickLearning {
-  double reward_map = 0.0 / 0.0;
-  double reward_track = 0.0 / 0.0;
-  double loss_map = 0.0 / 0.0;
-  double loss_track = 0.0 / 0.0;
+  AgentLearningInfo map_agent, track_agent;
 };
 
 class TriggerPolicy {
