@@ -12,6 +12,24 @@ namespace {
 
 using testing::ToyRateStream;
 
+/// The ticks of a ToyRateStream as states of an agent (10 network steps per 10 ms tick).
+class ToyStates {
+ public:
+  ToyStates(uint64_t seed, int width, int height, double high_per_tick, double low_per_tick)
+      : stream_(seed, width, height, high_per_tick, low_per_tick) {}
+  /// State of the next tick for `agent`; `is_high`: whether the tick's rate is the high one.
+  std::shared_ptr<const SeanState> Next(const SeanAgent& agent, bool* is_high = nullptr) {
+    const bool high = stream_.Next(&ev_, &t_);
+    if (is_high != nullptr) *is_high = high;
+    return agent.MakeState(std::make_shared<SeanCounts>(agent.network().Count(ev_, 0, ev_.size(), t_, 10)));
+  }
+
+ private:
+  ToyRateStream stream_;
+  EventArray ev_;
+  int64_t t_ = 0;
+};
+
 std::shared_ptr<const SeanState> DummyState(int id) {
   auto c = std::make_shared<SeanCounts>();
   c->steps = 10;
@@ -39,6 +57,13 @@ TEST(SeanReplay, DefaultCapacityRule) {
   EXPECT_EQ(SeanDefaultReplayCapacity(347, 260), 10);
 }
 
+/// Replay of capacity 100 holding `n` transitions (states DummyState(i), action OFF, reward 0).
+SeanReplay ReplayOf(int n) {
+  SeanReplay r(100);
+  for (int i = 0; i < n; ++i) r.Push(SeanTransition{DummyState(i), DummyState(i), 0, 0.0});
+  return r;
+}
+
 /// Chi-square statistic of counts against the uniform distribution.
 double ChiSquare(const std::vector<int>& counts) {
   double total = 0;
@@ -50,8 +75,7 @@ double ChiSquare(const std::vector<int>& counts) {
 }
 
 TEST(SeanReplay, SamplesWithReplacementWhileSmallerThanBatch) {
-  SeanReplay r(100);
-  for (int i = 0; i < 10; ++i) r.Push(SeanTransition{DummyState(i), DummyState(i), 0, 0.0});
+  const SeanReplay r = ReplayOf(10);
   Rng rng(42);
   std::vector<int> freq(10, 0), idx;
   for (int k = 0; k < 2000; ++k) {
@@ -86,8 +110,7 @@ TEST(SeanReplay, SamplesWithReplacementWhileSmallerThanBatch) {
 }
 
 TEST(SeanReplay, SamplesWithoutReplacementOnceLargeEnough) {
-  SeanReplay r(100);
-  for (int i = 0; i < 100; ++i) r.Push(SeanTransition{DummyState(i), DummyState(i), 0, 0.0});
+  const SeanReplay r = ReplayOf(100);
   Rng rng(3);
   std::vector<int> freq(100, 0), idx;
   for (int k = 0; k < 1000; ++k) {
@@ -118,54 +141,46 @@ TEST(SeanSchedule, EpsilonLinearAndMultiplicative) {
   EXPECT_NEAR(SeanEpsilon(o, 2771), 0.05, 1e-3);  // research/sean.md 1.2
 }
 
+/// 12 decisions of a new agent on the next ticks of `toy`, each rewarded 1; check(k, d, agent)
+/// runs right after decision k.
+template <class Check>
+void TwelveDecisions(const SeanNetworkOptions& no, const SeanLearnOptions& lo, ToyStates* toy, Check check) {
+  SeanAgent agent(no, lo, 64, 48, 1);
+  for (int k = 0; k < 12; ++k) {
+    const SeanAgentDecision d = agent.Decide(toy->Next(agent));
+    check(k, d, agent);
+    agent.Reward(1.0, d.on);
+  }
+}
+
 TEST(SeanSchedule, AgentEpsilonDecaysPerTrainingStep) {
   SeanNetworkOptions no;
   SeanLearnOptions lo;
+  ToyStates toy(5, 64, 48, 80, 20);  // one stream, continued by the four agents
   lo.train_every_ticks = 1;  // the paper's schedule: one training step per decision
-  SeanAgent agent(no, lo, 64, 48, 1);
-  ToyRateStream stream(5, 64, 48, 80, 20);
-  EventArray ev;
-  int64_t t = 0;
-  for (int k = 0; k < 12; ++k) {
-    stream.Next(&ev, &t);
-    const auto d = agent.Decide(agent.MakeState(std::make_shared<SeanCounts>(agent.network().Count(ev, 0, ev.size(), t, 10))));
+  TwelveDecisions(no, lo, &toy, [](int k, const SeanAgentDecision& d, const SeanAgent& agent) {
     // first decision: nothing to learn from yet; from the second on one training step per decision,
     // run before the action is chosen
     EXPECT_EQ(agent.training_steps(), k);
     EXPECT_NEAR(d.epsilon, std::max(0.01, 0.8 - 0.001 * agent.training_steps()), 1e-12);
-    agent.Reward(1.0, d.on);
-  }
+  });
   lo.train_every_ticks = 3;  // decisions 3, 6, 9, ... train
-  SeanAgent sparse(no, lo, 64, 48, 1);
-  for (int k = 0; k < 12; ++k) {
-    stream.Next(&ev, &t);
-    const auto d = sparse.Decide(sparse.MakeState(std::make_shared<SeanCounts>(sparse.network().Count(ev, 0, ev.size(), t, 10))));
+  TwelveDecisions(no, lo, &toy, [](int k, const SeanAgentDecision& d, const SeanAgent& sparse) {
     EXPECT_EQ(sparse.training_steps(), k / 3);
     EXPECT_EQ(std::isnan(sparse.last_loss()), k == 0 || k % 3 != 0);
     // default clock: decisions, so exploration lasts as long in time as with training every tick
     EXPECT_NEAR(d.epsilon, 0.8 - 0.001 * k, 1e-12);
-    sparse.Reward(1.0, d.on);
-  }
+  });
   lo.epsilon_clock = SeanEpsilonClock::kTrainingStep;
-  SeanAgent per_step(no, lo, 64, 48, 1);
-  for (int k = 0; k < 12; ++k) {
-    stream.Next(&ev, &t);
-    const auto d =
-        per_step.Decide(per_step.MakeState(std::make_shared<SeanCounts>(per_step.network().Count(ev, 0, ev.size(), t, 10))));
+  TwelveDecisions(no, lo, &toy, [](int k, const SeanAgentDecision& d, const SeanAgent&) {
     EXPECT_NEAR(d.epsilon, 0.8 - 0.001 * (k / 3), 1e-12);
-    per_step.Reward(1.0, d.on);
-  }
+  });
   // network_step clock: k = 1 ms network steps of the decisions so far (10 per decision here)
   lo.epsilon_clock = SeanEpsilonClock::kNetworkStep;
-  SeanAgent per_net(no, lo, 64, 48, 1);
-  for (int k = 0; k < 12; ++k) {
-    stream.Next(&ev, &t);
-    const auto d =
-        per_net.Decide(per_net.MakeState(std::make_shared<SeanCounts>(per_net.network().Count(ev, 0, ev.size(), t, 10))));
+  TwelveDecisions(no, lo, &toy, [](int k, const SeanAgentDecision& d, const SeanAgent& per_net) {
     EXPECT_NEAR(d.epsilon, 0.8 - 0.001 * 10 * k, 1e-12);
     EXPECT_EQ(per_net.network_steps(), 10 * (k + 1));
-    per_net.Reward(1.0, d.on);
-  }
+  });
 }
 
 TEST(SeanSchedule, EpsilonGreedyExploresWithProbabilityEpsilon) {
@@ -177,14 +192,10 @@ TEST(SeanSchedule, EpsilonGreedyExploresWithProbabilityEpsilon) {
   lo.epsilon_min = 0.0;
   lo.train_every_ticks = 1000000;  // no training: the greedy action is fixed per state
   SeanAgent agent(no, lo, 64, 48, 8);
-  ToyRateStream stream(9, 64, 48, 100, 30);
-  EventArray ev;
-  int64_t t = 0;
+  ToyStates toy(9, 64, 48, 100, 30);
   int explored = 0, explored_on = 0, n = 4000;
   for (int k = 0; k < n; ++k) {
-    stream.Next(&ev, &t);
-    const auto s = agent.MakeState(std::make_shared<SeanCounts>(agent.network().Count(ev, 0, ev.size(), t, 10)));
-    const auto d = agent.Decide(s);
+    const auto d = agent.Decide(toy.Next(agent));
     EXPECT_DOUBLE_EQ(d.epsilon, 0.3);
     if (d.explored) {
       ++explored;
@@ -225,14 +236,10 @@ TEST(SeanLoss, HuberAndSquaredError) {
 /// Agent with a filled replay from a toy stream (rewards random).
 std::unique_ptr<SeanAgent> FilledAgent(const SeanNetworkOptions& no, const SeanLearnOptions& lo, int n, uint64_t seed) {
   auto agent = std::make_unique<SeanAgent>(no, lo, 40, 30, seed);
-  ToyRateStream stream(seed, 40, 30, 120, 30);
+  ToyStates toy(seed, 40, 30, 120, 30);
   Rng rng(seed + 1);
-  EventArray ev;
-  int64_t t = 0;
   for (int k = 0; k <= n; ++k) {
-    stream.Next(&ev, &t);
-    auto counts = std::make_shared<SeanCounts>(agent->network().Count(ev, 0, ev.size(), t, 10));
-    const auto d = agent->Decide(agent->MakeState(counts));
+    const auto d = agent->Decide(toy.Next(*agent));
     agent->Reward(rng.Uniform(-1.5, 1.5), d.on);
   }
   return agent;
@@ -394,16 +401,10 @@ struct ToyResult {
 ToyResult RunToy(const SeanNetworkOptions& no, const SeanLearnOptions& lo, int width, int height, double high,
                  double low, int train, uint64_t seed) {
   SeanAgent agent(no, lo, width, height, seed);
-  ToyRateStream stream(HashKeys(seed, 77), width, height, high, low);
-  EventArray ev;
-  int64_t t = 0;
-  auto state = [&](bool* is_high) {
-    *is_high = stream.Next(&ev, &t);
-    return agent.MakeState(std::make_shared<SeanCounts>(agent.network().Count(ev, 0, ev.size(), t, 10)));
-  };
+  ToyStates toy(HashKeys(seed, 77), width, height, high, low);
   for (int k = 0; k < train; ++k) {
     bool h = false;
-    const auto d = agent.Decide(state(&h));
+    const auto d = agent.Decide(toy.Next(agent, &h));
     agent.Reward(d.on ? (h ? 1.0 : -1.0) : 0.0, d.on);
   }
   ToyResult r{0, 0, 0};
@@ -411,7 +412,7 @@ ToyResult RunToy(const SeanNetworkOptions& no, const SeanLearnOptions& lo, int w
   const int n_eval = 400;
   for (int k = 0; k < n_eval; ++k) {
     bool h = false;
-    const auto s = state(&h);
+    const auto s = toy.Next(agent, &h);
     const SeanAgentDecision d = agent.Greedy(*s);
     correct += (d.on == h);
     (h ? r.q_gap_high : r.q_gap_low) += d.q_on - d.q_off;
@@ -448,14 +449,11 @@ TEST(SeanAgent, CounterfactualOffRewardTrainsQOffWithoutOffActions) {
   for (bool cf : {false, true}) {
     lo.off_counterfactual = cf;
     SeanAgent agent(no, lo, 64, 48, 3);
-    ToyRateStream stream(5, 64, 48, 80, 20);
-    EventArray ev;
-    int64_t t = 0;
+    ToyStates toy(5, 64, 48, 80, 20);
     double q_off0 = 0.0;
     std::shared_ptr<const SeanState> s;
     for (int k = 0; k < 200; ++k) {
-      stream.Next(&ev, &t);
-      s = agent.MakeState(std::make_shared<SeanCounts>(agent.network().Count(ev, 0, ev.size(), t, 10)));
+      s = toy.Next(agent);
       if (k == 0) q_off0 = agent.Greedy(*s).q_off;
       agent.Decide(s, /*force_on=*/true);
       agent.Reward(1.0, true, 3.0);
@@ -492,13 +490,11 @@ TEST(SeanAgent, SameSeedSameDecisions) {
   lo.discount = 0.3;
   auto run = [&](uint64_t seed) {
     SeanAgent agent(no, lo, 64, 48, seed);
-    ToyRateStream stream(99, 64, 48, 150, 40);
-    EventArray ev;
-    int64_t t = 0;
+    ToyStates toy(99, 64, 48, 150, 40);
     std::vector<double> trace;
     for (int k = 0; k < 60; ++k) {
-      const bool h = stream.Next(&ev, &t);
-      const auto d = agent.Decide(agent.MakeState(std::make_shared<SeanCounts>(agent.network().Count(ev, 0, ev.size(), t, 10))));
+      bool h = false;
+      const auto d = agent.Decide(toy.Next(agent, &h));
       agent.Reward(d.on == h ? 1.0 : -1.0, d.on);
       trace.push_back(d.on);
       trace.push_back(d.q_on);
