@@ -1,8 +1,13 @@
 #include "the_sean/mapping/depth_fusion.hpp"
 
+#include <immintrin.h>  // SSE2 (x86-64 baseline); AVX only behind a CPU check
+
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <utility>
 
+#include "dynamic_batches.hpp"
 #include "the_sean/util/error.hpp"
 #include "the_sean/util/thread_pool.hpp"
 
@@ -198,6 +203,121 @@ void CleanMap(double var_threshold, int age_threshold, double rho_min, double rh
   map->KeepIf([&](const DepthPoint& p) { return p.Valid(var_threshold, age_threshold, rho_max, rho_min); });
 }
 
+namespace {
+
+/// The valid points of a depth frame in row-major pixel order, structure of arrays: the fields
+/// the regularisation's compatibility test (inv_depth, 2 sigma) and its fusion (scale2, nu) read.
+struct RegPoints {
+  std::vector<double> inv_depth, two_sigma, scale2, nu;
+};
+
+/// Sequential Student-t fusion step of the close set (ESVO DepthRegularization: nu is not
+/// incremented): the posterior (nu_p, rho_p, s2_p) absorbs neighbour j.
+inline void RegFuse(const RegPoints& q, uint32_t j, double* nu_p, double* rho_p, double* s2_p) {
+  const double nu = std::min(*nu_p, q.nu[j]);
+  const double s2_sum = *s2_p + q.scale2[j];
+  const double mu = (q.scale2[j] * *rho_p + *s2_p * q.inv_depth[j]) / s2_sum;
+  const double d = *rho_p - q.inv_depth[j];
+  *s2_p = (nu + d * d / s2_sum) / (nu + 1.0) * (*s2_p * q.scale2[j]) / s2_sum;
+  *nu_p = nu;
+  *rho_p = mu;
+}
+
+/// Two fusion chains in the two lanes of SSE2 registers: every lane performs the operations of
+/// RegFuse in the same order (IEEE add/mul/div/min are lane-wise and correctly rounded, so each
+/// lane is bit-identical to the scalar chain). min(nu_p, q.nu) = (q.nu < nu_p ? q.nu : nu_p) =
+/// MINPD(q.nu, nu_p).
+struct RegLanes {
+  __m128d nu, rho, s2;
+  void Load(const RegPoints& q, uint32_t a, uint32_t b) {
+    nu = _mm_set_pd(q.nu[b], q.nu[a]);
+    rho = _mm_set_pd(q.inv_depth[b], q.inv_depth[a]);
+    s2 = _mm_set_pd(q.scale2[b], q.scale2[a]);
+  }
+  void Fuse(const RegPoints& q, uint32_t a, uint32_t b) {
+    const __m128d qnu = _mm_set_pd(q.nu[b], q.nu[a]), qrho = _mm_set_pd(q.inv_depth[b], q.inv_depth[a]),
+                  qs2 = _mm_set_pd(q.scale2[b], q.scale2[a]);
+    const __m128d n = _mm_min_pd(qnu, nu);
+    const __m128d s2_sum = _mm_add_pd(s2, qs2);
+    const __m128d mu = _mm_div_pd(_mm_add_pd(_mm_mul_pd(qs2, rho), _mm_mul_pd(s2, qrho)), s2_sum);
+    const __m128d d = _mm_sub_pd(rho, qrho);
+    const __m128d t = _mm_div_pd(_mm_add_pd(n, _mm_div_pd(_mm_mul_pd(d, d), s2_sum)), _mm_add_pd(n, _mm_set1_pd(1.0)));
+    s2 = _mm_div_pd(_mm_mul_pd(t, _mm_mul_pd(s2, qs2)), s2_sum);
+    nu = n;
+    rho = mu;
+  }
+  void Store(int lane, double* nu_p, double* rho_p, double* s2_p) const {
+    double a[2], b[2], c[2];
+    _mm_storeu_pd(a, nu);
+    _mm_storeu_pd(b, rho);
+    _mm_storeu_pd(c, s2);
+    *nu_p = a[lane];
+    *rho_p = b[lane];
+    *s2_p = c[lane];
+  }
+};
+
+/// Appends to `out` the indices j in [j0, j1) compatible with (rho_c, ts = 2 sigma_c):
+/// |rho_c - rho_j| < ts or < 2 sigma_j (ESVO studentTCompatibleTest), in increasing j; returns
+/// the new end. `out` needs room for j1 - j0 entries (every candidate is written, the count
+/// advances only on a hit).
+uint32_t* CompatibleSse2(const RegPoints& q, uint32_t j0, uint32_t j1, double rho_c, double ts, uint32_t* out) {
+  const double* rho = q.inv_depth.data();
+  const double* two_sigma = q.two_sigma.data();
+  const __m128d rc = _mm_set1_pd(rho_c), tsv = _mm_set1_pd(ts);
+  const __m128d abs_mask = _mm_castsi128_pd(_mm_set1_epi64x(0x7fffffffffffffffLL));
+  uint32_t j = j0;
+  for (; j + 1 < j1; j += 2) {
+    const __m128d diff = _mm_and_pd(_mm_sub_pd(rc, _mm_loadu_pd(rho + j)), abs_mask);
+    const int m = _mm_movemask_pd(_mm_or_pd(_mm_cmplt_pd(diff, tsv), _mm_cmplt_pd(diff, _mm_loadu_pd(two_sigma + j))));
+    *out = j;
+    out += m & 1;
+    *out = j + 1;
+    out += m >> 1;
+  }
+  if (j < j1) {
+    const double diff = std::abs(rho_c - rho[j]);
+    *out = j;
+    out += (diff < ts) | (diff < two_sigma[j]);
+  }
+  return out;
+}
+
+__attribute__((target("avx"))) uint32_t* CompatibleAvx(const RegPoints& q, uint32_t j0, uint32_t j1, double rho_c,
+                                                      double ts, uint32_t* out) {
+  const double* rho = q.inv_depth.data();
+  const double* two_sigma = q.two_sigma.data();
+  const __m256d rc = _mm256_set1_pd(rho_c), tsv = _mm256_set1_pd(ts);
+  const __m256d abs_mask = _mm256_castsi256_pd(_mm256_set1_epi64x(0x7fffffffffffffffLL));
+  uint32_t j = j0;
+  for (; j + 3 < j1; j += 4) {
+    const __m256d diff = _mm256_and_pd(_mm256_sub_pd(rc, _mm256_loadu_pd(rho + j)), abs_mask);
+    const int m = _mm256_movemask_pd(_mm256_or_pd(_mm256_cmp_pd(diff, tsv, _CMP_LT_OQ),
+                                                  _mm256_cmp_pd(diff, _mm256_loadu_pd(two_sigma + j), _CMP_LT_OQ)));
+    out[0] = j;
+    out += m & 1;
+    out[0] = j + 1;
+    out += (m >> 1) & 1;
+    out[0] = j + 2;
+    out += (m >> 2) & 1;
+    out[0] = j + 3;
+    out += m >> 3;
+  }
+  for (; j < j1; ++j) {
+    const double diff = std::abs(rho_c - rho[j]);
+    *out = j;
+    out += (diff < ts) | (diff < two_sigma[j]);
+  }
+  return out;
+}
+
+bool RegCpuHasAvx() {
+  static const bool has = __builtin_cpu_supports("avx");
+  return has;
+}
+
+}  // namespace
+
 void RegularizeMap(const RegularizationParams& params, const RectifiedCamera& cam, ThreadPool* pool,
                    DepthMap* map) {
   const std::size_t n = map->size();
@@ -215,78 +335,136 @@ void RegularizeMap(const RegularizationParams& params, const RectifiedCamera& ca
   }
   std::vector<int32_t> integral(static_cast<std::size_t>(W + 1) * (H + 1), 0);
   std::vector<int32_t> row_ptr(static_cast<std::size_t>(H) + 1, 0);
-  struct Neighbour {
-    double inv_depth, two_sigma, nu, scale2;
-  };
-  std::vector<Neighbour> nb;
-  nb.reserve(n);
+  RegPoints nb;
+  for (std::vector<double>* v : {&nb.inv_depth, &nb.two_sigma, &nb.scale2, &nb.nu}) v->reserve(n);
   for (int r = 0; r < H; ++r) {
     int32_t row_sum = 0;
-    row_ptr[r] = static_cast<int32_t>(nb.size());
+    row_ptr[r] = static_cast<int32_t>(nb.inv_depth.size());
     for (int c = 0; c < W; ++c) {
       const int32_t j = idx[static_cast<std::size_t>(r) * W + c];
       if (j >= 0) {
         const DepthPoint& q = m.points()[j];
-        nb.push_back({q.inv_depth, 2.0 * std::sqrt(q.variance), q.nu, q.scale2});
+        nb.inv_depth.push_back(q.inv_depth);
+        nb.two_sigma.push_back(2.0 * std::sqrt(q.variance));
+        nb.scale2.push_back(q.scale2);
+        nb.nu.push_back(q.nu);
         ++row_sum;
       }
       integral[static_cast<std::size_t>(r + 1) * (W + 1) + c + 1] = integral[static_cast<std::size_t>(r) * (W + 1) + c + 1] + row_sum;
     }
   }
-  row_ptr[H] = static_cast<int32_t>(nb.size());
+  row_ptr[H] = static_cast<int32_t>(nb.inv_depth.size());
   // Valid points in row r with column < c.
   auto row_count = [&](int r, int c) {
     return integral[static_cast<std::size_t>(r + 1) * (W + 1) + c] - integral[static_cast<std::size_t>(r) * (W + 1) + c];
   };
-  auto one = [&](std::size_t i) {
-    const DepthPoint& c = m.points()[i];
-    rho_new[i] = c.inv_depth;
-    if (!c.valid()) return;
-    const int row = m.pixel(i) / W, col = m.pixel(i) % W;
-    const int r0 = std::max(0, row - R), r1 = std::min(H - 1, row + R);
-    const int c0 = std::max(0, col - R), c1 = std::min(W - 1, col + R);
-    const int n_valid = integral[static_cast<std::size_t>(r1 + 1) * (W + 1) + c1 + 1] -
-                        integral[static_cast<std::size_t>(r0) * (W + 1) + c1 + 1] -
-                        integral[static_cast<std::size_t>(r1 + 1) * (W + 1) + c0] +
-                        integral[static_cast<std::size_t>(r0) * (W + 1) + c0];
-    if (n_valid <= params.min_neighbours) {
-      rho_new[i] = -1.0;
-      return;
-    }
-    const double rho_c = c.inv_depth;
-    const double ts = 2.0 * std::sqrt(c.variance);
-    int n_close = 0;
-    double nu_post = 0, rho_post = 0, s2_post = 0;
-    for (int r = r0; r <= r1; ++r) {
-      const Neighbour* q = nb.data() + row_ptr[r] + row_count(r, c0);
-      const Neighbour* q_end = nb.data() + row_ptr[r] + row_count(r, c1 + 1);
-      for (; q != q_end; ++q) {
-        const double diff = std::abs(rho_c - q->inv_depth);
-        if (!(diff < ts || diff < q->two_sigma)) continue;
-        if (n_close == 0) {
-          nu_post = q->nu;
-          rho_post = q->inv_depth;
-          s2_post = q->scale2;
-        } else {
-          // Sequential Student-t fusion of the close set (ESVO: nu is not incremented here).
-          const double nu = std::min(nu_post, q->nu);
-          const double s2_sum = s2_post + q->scale2;
-          const double mu = (q->scale2 * rho_post + s2_post * q->inv_depth) / s2_sum;
-          const double d = rho_post - q->inv_depth;
-          s2_post = (nu + d * d / s2_sum) / (nu + 1.0) * (s2_post * q->scale2) / s2_sum;
-          nu_post = nu;
-          rho_post = mu;
-        }
-        ++n_close;
-      }
-    }
-    rho_new[i] = n_close > params.min_close ? rho_post : -1.0;
+  const bool avx = RegCpuHasAvx();
+  // Per point: its close set (indices of the window's points compatible with it, in window
+  // raster order) or none (invalid, too few neighbours, or at most min_close close points:
+  // rho_new = -1 or unchanged without running the fusion). The fusion of a close set is one long
+  // chain of dependent divisions; points are independent, so the chains of a batch of points are
+  // sorted by length and run two per SSE2 register, two registers at a time, which fills the
+  // divider instead of waiting on its latency. Each point's arithmetic is exactly the sequential
+  // one.
+  constexpr std::size_t kBatch = 32;
+  struct Scratch {
+    std::vector<uint32_t> close;
+    std::vector<std::pair<uint32_t, uint32_t>> spans;  // [begin, end) in `close`
+    std::vector<std::size_t> who;                      // point of each span
+    std::vector<uint32_t> order;
   };
-  if (pool != nullptr) {
-    pool->ParallelFor(n, one);
-  } else {
-    for (std::size_t i = 0; i < n; ++i) one(i);
-  }
+  auto batch = [&](std::size_t b0, std::size_t b1, Scratch& scratch) {
+    std::vector<uint32_t>& close = scratch.close;
+    std::vector<std::pair<uint32_t, uint32_t>>& spans = scratch.spans;
+    std::vector<std::size_t>& who = scratch.who;
+    std::vector<uint32_t>& order = scratch.order;
+    close.clear();
+    spans.clear();
+    who.clear();
+    for (std::size_t i = b0; i < b1; ++i) {
+      const DepthPoint& c = m.points()[i];
+      rho_new[i] = c.inv_depth;
+      if (!c.valid()) continue;
+      const int row = m.pixel(i) / W, col = m.pixel(i) % W;
+      const int r0 = std::max(0, row - R), r1 = std::min(H - 1, row + R);
+      const int c0 = std::max(0, col - R), c1 = std::min(W - 1, col + R);
+      const int n_valid = integral[static_cast<std::size_t>(r1 + 1) * (W + 1) + c1 + 1] -
+                          integral[static_cast<std::size_t>(r0) * (W + 1) + c1 + 1] -
+                          integral[static_cast<std::size_t>(r1 + 1) * (W + 1) + c0] +
+                          integral[static_cast<std::size_t>(r0) * (W + 1) + c0];
+      if (n_valid <= params.min_neighbours) {
+        rho_new[i] = -1.0;
+        continue;
+      }
+      const double rho_c = c.inv_depth;
+      const double ts = 2.0 * std::sqrt(c.variance);
+      const std::size_t begin = close.size();
+      close.resize(begin + static_cast<std::size_t>(n_valid));
+      uint32_t* out = close.data() + begin;
+      for (int r = r0; r <= r1; ++r) {
+        const uint32_t j0 = static_cast<uint32_t>(row_ptr[r] + row_count(r, c0));
+        const uint32_t j1 = static_cast<uint32_t>(row_ptr[r] + row_count(r, c1 + 1));
+        out = avx ? CompatibleAvx(nb, j0, j1, rho_c, ts, out) : CompatibleSse2(nb, j0, j1, rho_c, ts, out);
+      }
+      const std::size_t n_close = static_cast<std::size_t>(out - (close.data() + begin));
+      if (!(static_cast<int>(n_close) > params.min_close)) {
+        rho_new[i] = -1.0;
+        close.resize(begin);
+        continue;
+      }
+      close.resize(begin + n_close);
+      spans.emplace_back(static_cast<uint32_t>(begin), static_cast<uint32_t>(close.size()));
+      who.push_back(i);
+    }
+    order.resize(spans.size());
+    for (uint32_t k = 0; k < order.size(); ++k) order[k] = k;
+    std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
+      const uint32_t la = spans[a].second - spans[a].first, lb = spans[b].second - spans[b].first;
+      return la != lb ? la < lb : a < b;
+    });
+    const uint32_t* cl = close.data();
+    // Scalar tail of one chain from position `from` of its span.
+    auto finish = [&](uint32_t s, uint32_t from, double nu_p, double rho_p, double s2_p) {
+      for (uint32_t k = spans[s].first + from; k < spans[s].second; ++k) RegFuse(nb, cl[k], &nu_p, &rho_p, &s2_p);
+      rho_new[who[s]] = rho_p;
+    };
+    std::size_t g = 0;
+    for (; g + 4 <= order.size(); g += 4) {
+      // Lengths ascending: len[0] <= len[1] <= len[2] <= len[3].
+      const uint32_t s[4] = {order[g], order[g + 1], order[g + 2], order[g + 3]};
+      const uint32_t* p[4];
+      uint32_t len[4];
+      for (int j = 0; j < 4; ++j) {
+        p[j] = cl + spans[s[j]].first;
+        len[j] = spans[s[j]].second - spans[s[j]].first;
+      }
+      RegLanes A, B;
+      A.Load(nb, p[0][0], p[1][0]);
+      B.Load(nb, p[2][0], p[3][0]);
+      uint32_t k = 1;
+      for (; k < len[0]; ++k) {
+        A.Fuse(nb, p[0][k], p[1][k]);
+        B.Fuse(nb, p[2][k], p[3][k]);
+      }
+      const uint32_t ka = k;
+      for (; k < len[2]; ++k) B.Fuse(nb, p[2][k], p[3][k]);
+      double nu_p, rho_p, s2_p;
+      A.Store(0, &nu_p, &rho_p, &s2_p);
+      rho_new[who[s[0]]] = rho_p;
+      A.Store(1, &nu_p, &rho_p, &s2_p);
+      finish(s[1], ka, nu_p, rho_p, s2_p);
+      B.Store(0, &nu_p, &rho_p, &s2_p);
+      rho_new[who[s[2]]] = rho_p;
+      B.Store(1, &nu_p, &rho_p, &s2_p);
+      finish(s[3], k, nu_p, rho_p, s2_p);
+    }
+    for (; g < order.size(); ++g) {
+      const uint32_t s = order[g];
+      const uint32_t j = cl[spans[s].first];
+      finish(s, 1, nb.nu[j], nb.inv_depth[j], nb.scale2[j]);
+    }
+  };
+  mapping_detail::DynamicBatches(pool, n, kBatch, [](int) { return Scratch(); }, batch);
   std::vector<DepthPoint>& pts = map->mutable_points();
   for (std::size_t i = 0; i < n; ++i) {
     pts[i].inv_depth = rho_new[i];

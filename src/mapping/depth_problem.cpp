@@ -1,6 +1,6 @@
 #include "the_sean/mapping/depth_problem.hpp"
 
-#include <emmintrin.h>  // SSE2: part of the x86-64 baseline
+#include <immintrin.h>  // SSE2 (x86-64 baseline); AVX only behind a CPU check
 
 #include <algorithm>
 #include <cfloat>
@@ -107,28 +107,34 @@ bool DepthProblem::RawResiduals(double rho, double* r) const {
   return true;
 }
 
-bool DepthProblem::Evaluate(double rho, double* f) const {
-  const int n = num_residuals();
-  const double nu = params_.nu;
-  const double s2_prior = params_.scale * params_.scale;
-  double* r = r_.data();
-  if (!RawResiduals(rho, r)) {
-    const double w = (nu + 1.0) / (nu + 255.0 * 255.0 / s2_prior);
-    const double v = std::sqrt(w) * 255.0;
-    std::fill(f, f + n, v);
-    return false;
+namespace {
+
+// IRLS estimate of the Student-t scale (ESVO DepthProblem::operator(), Tdist branch):
+// s^2 <- mean_k r_k^2 (nu + 1) / (nu + r_k^2 / s^2), written as (nu + 1) r^2 s^2 / (nu s^2 + r^2)
+// (r = 0 terms vanish, as ESVO skips them), from s^2 = Tdist_scale^2 until it changes by < 5%;
+// then f_k = sqrt(w_k) r_k, w_k = (nu + 1) / (nu + r_k^2 / s^2) = (nu + 1) s^2 / (nu s^2 + r_k^2).
+// The sum runs in two lanes (even / odd k, each in increasing k) added at the end, then the odd
+// last term: a fixed order, so the SSE2 and the AVX version (four quotients per division, the
+// same two lane sums) give bit-identical results; the divisions dominate the cost.
+//
+// IRLS_SCALE(lane_sum) runs the fixed point with `lane_sum(a)` = sum_k rr_k / (a + rr_k) in that
+// order and leaves the scale in `s2` (a macro so that the AVX copy is compiled for AVX).
+#define TSB_IRLS_SCALE(lane_sum)                                     \
+  double s2_prev = s2_prior, s2 = -1.0;                              \
+  for (int it = 0; it < 100; ++it) {                                 \
+    if (it > 0) s2_prev = s2;                                        \
+    double sum = lane_sum(nu * s2_prev);                             \
+    sum *= (nu + 1.0) * s2_prev;                                     \
+    if (sum == 0.0) {                                                \
+      s2 = s2_prior;                                                 \
+      break;                                                         \
+    }                                                                \
+    s2 = sum / n;                                                    \
+    if (!(std::abs(s2 - s2_prev) / s2_prev > 0.05)) break;           \
   }
-  // IRLS estimate of the Student-t scale (ESVO DepthProblem::operator(), Tdist branch):
-  // s^2 <- mean_k r_k^2 (nu + 1) / (nu + r_k^2 / s^2), written as (nu + 1) r^2 s^2 / (nu s^2 + r^2)
-  // (r = 0 terms vanish, as ESVO skips them) in branch-free loops the compiler vectorises.
-  double* rr = r2_.data();
-  for (int k = 0; k < n; ++k) rr[k] = r[k] * r[k];
-  double s2_prev = s2_prior, s2 = -1.0;
-  for (int it = 0; it < 100; ++it) {
-    if (it > 0) s2_prev = s2;
-    const double a = nu * s2_prev;
-    // Two lanes (even / odd k) summed in a fixed order: deterministic, and the divisions run
-    // two at a time.
+
+void StudentTWeightsSse2(const double* rr, const double* r, int n, double nu, double s2_prior, double* f) {
+  auto lane_sum = [rr, n](double a) {
     const __m128d av = _mm_set1_pd(a);
     __m128d acc = _mm_setzero_pd();
     int k = 0;
@@ -140,15 +146,9 @@ bool DepthProblem::Evaluate(double rho, double* f) const {
     _mm_storeu_pd(lanes, acc);
     double sum = lanes[0] + lanes[1];
     if (k < n) sum += rr[k] / (a + rr[k]);
-    sum *= (nu + 1.0) * s2_prev;
-    if (sum == 0.0) {
-      s2 = s2_prior;
-      break;
-    }
-    s2 = sum / n;
-    if (!(std::abs(s2 - s2_prev) / s2_prev > 0.05)) break;
-  }
-  // f_k = sqrt(w_k) r_k, w_k = (nu + 1) / (nu + r_k^2 / s^2) = (nu + 1) s^2 / (nu s^2 + r_k^2).
+    return sum;
+  };
+  TSB_IRLS_SCALE(lane_sum)
   const double a = nu * s2, b = (nu + 1.0) * s2;
   const __m128d av = _mm_set1_pd(a), bv = _mm_set1_pd(b);
   int k = 0;
@@ -157,6 +157,70 @@ bool DepthProblem::Evaluate(double rho, double* f) const {
     _mm_storeu_pd(f + k, _mm_mul_pd(w, _mm_loadu_pd(r + k)));
   }
   if (k < n) f[k] = std::sqrt(b / (a + rr[k])) * r[k];
+}
+
+// AVX (no FMA: every operation is the correctly rounded IEEE one of the SSE2 version).
+__attribute__((target("avx"))) void StudentTWeightsAvx(const double* rr, const double* r, int n, double nu,
+                                                       double s2_prior, double* f) {
+  auto lane_sum = [rr, n](double a) __attribute__((target("avx"))) {
+    const __m256d av4 = _mm256_set1_pd(a);
+    __m128d acc = _mm_setzero_pd();
+    int k = 0;
+    for (; k + 3 < n; k += 4) {
+      const __m256d x = _mm256_loadu_pd(rr + k);
+      const __m256d q = _mm256_div_pd(x, _mm256_add_pd(av4, x));
+      acc = _mm_add_pd(acc, _mm256_castpd256_pd128(q));
+      acc = _mm_add_pd(acc, _mm256_extractf128_pd(q, 1));
+    }
+    if (k + 1 < n) {
+      const __m128d x = _mm_loadu_pd(rr + k);
+      acc = _mm_add_pd(acc, _mm_div_pd(x, _mm_add_pd(_mm_set1_pd(a), x)));
+      k += 2;
+    }
+    double lanes[2];
+    _mm_storeu_pd(lanes, acc);
+    double sum = lanes[0] + lanes[1];
+    if (k < n) sum += rr[k] / (a + rr[k]);
+    return sum;
+  };
+  TSB_IRLS_SCALE(lane_sum)
+  const double a = nu * s2, b = (nu + 1.0) * s2;
+  const __m256d av = _mm256_set1_pd(a), bv = _mm256_set1_pd(b);
+  int k = 0;
+  for (; k + 3 < n; k += 4) {
+    const __m256d w = _mm256_sqrt_pd(_mm256_div_pd(bv, _mm256_add_pd(av, _mm256_loadu_pd(rr + k))));
+    _mm256_storeu_pd(f + k, _mm256_mul_pd(w, _mm256_loadu_pd(r + k)));
+  }
+  for (; k < n; ++k) f[k] = std::sqrt(b / (a + rr[k])) * r[k];
+}
+
+#undef TSB_IRLS_SCALE
+
+bool CpuHasAvx() {
+  static const bool has = __builtin_cpu_supports("avx");
+  return has;
+}
+
+}  // namespace
+
+bool DepthProblem::Evaluate(double rho, double* f) const {
+  const int n = num_residuals();
+  const double nu = params_.nu;
+  const double s2_prior = params_.scale * params_.scale;
+  double* r = r_.data();
+  if (!RawResiduals(rho, r)) {
+    const double w = (nu + 1.0) / (nu + 255.0 * 255.0 / s2_prior);
+    const double v = std::sqrt(w) * 255.0;
+    std::fill(f, f + n, v);
+    return false;
+  }
+  double* rr = r2_.data();
+  for (int k = 0; k < n; ++k) rr[k] = r[k] * r[k];
+  if (CpuHasAvx()) {
+    StudentTWeightsAvx(rr, r, n, nu, s2_prior, f);
+  } else {
+    StudentTWeightsSse2(rr, r, n, nu, s2_prior, f);
+  }
   return true;
 }
 

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <deque>
 
+#include "dynamic_batches.hpp"
 #include "the_sean/mapping/block_matching.hpp"
 #include "the_sean/mapping/depth_fusion.hpp"
 #include "the_sean/mapping/depth_problem.hpp"
@@ -378,8 +379,8 @@ MappingResult StereoMapper::Step(const MappingInput& in) {
     ScopedStage s(timer_, "depth_refinement");
     const SE3 T_obs_world = in.T_world_obs.inverse();
     const double fxb = cam_.fx * cam_.baseline;
-    auto solve = [&](std::size_t b, std::size_t e, int) {
-      DepthProblem problem(dp_, cam_, bm_left_, bm_right_);
+    // Per-match problems, batches handed out dynamically (LM cost varies a lot between events).
+    auto solve = [&](std::size_t b, std::size_t e, DepthProblem& problem) {
       for (std::size_t k = b; k < e; ++k) {
         const std::size_t i = idx[k];
         const double rho0 = (bm[i].disparity + (esvo2() && o_.bm_subpixel ? bm[i].subpixel : 0.0)) / fxb;
@@ -392,11 +393,8 @@ MappingResult StereoMapper::Step(const MappingInput& in) {
         }
       }
     };
-    if (pool_ != nullptr) {
-      pool_->ParallelForRange(idx.size(), solve);
-    } else {
-      solve(0, idx.size(), 0);
-    }
+    mapping_detail::DynamicBatches(
+        pool_, idx.size(), 32, [&](int) { return DepthProblem(dp_, cam_, bm_left_, bm_right_); }, solve);
     // Culling (ESVO pointCulling); the cost threshold uses the full BM patch area in both variants.
     const double var_max = o_.stdvar_vis_threshold * o_.stdvar_vis_threshold;
     const double cost_max = o_.residual_vis_threshold * o_.residual_vis_threshold * o_.patch_width * o_.patch_height;

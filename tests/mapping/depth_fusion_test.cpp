@@ -2,9 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "representation/identity_maps.hpp"
+#include "the_sean/util/rng.hpp"
 #include "the_sean/util/thread_pool.hpp"
 
 namespace the_sean {
@@ -165,6 +168,100 @@ TEST(Regularization, SmoothsClustersRemovesIsolatedPoints) {
     EXPECT_LT(c->inv_depth, 1.002);
     if (update) {
       EXPECT_NEAR(c->p_cam.z(), 1.0 / c->inv_depth, 1e-12);
+    }
+  }
+}
+
+/// ESVO DepthRegularization::apply written densely (every pixel of the window, raster order):
+/// the reference the windowed/vectorised RegularizeMap must reproduce bit for bit.
+std::vector<double> DenseRegularization(const RegularizationParams& p, const DepthMap& m) {
+  std::vector<double> out(m.size());
+  const int W = m.width(), H = m.height(), R = p.radius;
+  for (std::size_t i = 0; i < m.size(); ++i) {
+    const DepthPoint& c = m.points()[i];
+    out[i] = c.inv_depth;
+    if (!c.valid()) continue;
+    const int row = m.pixel(i) / W, col = m.pixel(i) % W;
+    int n_valid = 0;
+    for (int r = std::max(0, row - R); r <= std::min(H - 1, row + R); ++r) {
+      for (int cc = std::max(0, col - R); cc <= std::min(W - 1, col + R); ++cc) {
+        const DepthPoint* q = m.at(r, cc);
+        n_valid += q != nullptr && q->valid();
+      }
+    }
+    if (n_valid <= p.min_neighbours) {
+      out[i] = -1.0;
+      continue;
+    }
+    int n_close = 0;
+    DepthPoint post;
+    for (int r = std::max(0, row - R); r <= std::min(H - 1, row + R); ++r) {
+      for (int cc = std::max(0, col - R); cc <= std::min(W - 1, col + R); ++cc) {
+        const DepthPoint* q = m.at(r, cc);
+        if (q == nullptr || !q->valid() || !StudentTCompatible(c.inv_depth, c.variance, q->inv_depth, q->variance)) {
+          continue;
+        }
+        if (n_close++ == 0) {
+          post = *q;
+          continue;
+        }
+        const double nu = std::min(post.nu, q->nu);
+        const double s2_sum = post.scale2 + q->scale2;
+        const double mu = (q->scale2 * post.inv_depth + post.scale2 * q->inv_depth) / s2_sum;
+        const double d = post.inv_depth - q->inv_depth;
+        post.scale2 = (nu + d * d / s2_sum) / (nu + 1.0) * (post.scale2 * q->scale2) / s2_sum;
+        post.nu = nu;
+        post.inv_depth = mu;
+      }
+    }
+    out[i] = n_close > p.min_close ? post.inv_depth : -1.0;
+  }
+  return out;
+}
+
+TEST(Regularization, BitIdenticalToDenseScanForAnyThreadCount) {
+  const RectifiedCamera cam = Camera();
+  // Two depth layers with noise, varied nu/scale, holes and invalid points: every branch
+  // (invalid, too few neighbours, too few close, fused) and close sets of many lengths.
+  std::vector<DepthPoint> pts;
+  Rng rng(11);
+  for (int r = 0; r < cam.height; ++r) {
+    for (int c = 0; c < cam.width; ++c) {
+      const double density = c < 40 ? 0.7 : 0.15;
+      if (rng.Uniform() > density) continue;
+      const double rho = (c + r < 50 ? 1.0 : 1.4) + 0.02 * rng.Normal();
+      DepthPoint q = Student(cam, Vec2(c, r), rho, std::pow(10.0, rng.Uniform(-5.0, -3.0)), rng.Uniform(2.2, 6.0));
+      if (rng.Uniform() < 0.05) q.inv_depth = -1.0;
+      pts.push_back(q);
+    }
+  }
+  // Inserted out of raster order (as fusion does).
+  DepthMap map(cam.width, cam.height);
+  for (std::size_t k = 0; k < pts.size(); ++k) {
+    const DepthPoint& q = pts[(k * 7919) % pts.size()];
+    map.Insert(static_cast<int>(q.x.y()), static_cast<int>(q.x.x()), q);
+  }
+  ASSERT_GT(map.size(), 1000u);
+  RegularizationParams p;
+  p.radius = 5;
+  p.min_neighbours = 12;
+  p.min_close = 10;
+  p.update_map = false;
+  const std::vector<double> want = DenseRegularization(p, map);
+  int fused = 0, removed = 0;
+  for (std::size_t i = 0; i < want.size(); ++i) {
+    fused += want[i] > 0.0 && want[i] != map.points()[i].inv_depth;
+    removed += want[i] == -1.0 && map.points()[i].valid();
+  }
+  EXPECT_GT(fused, 500);
+  EXPECT_GT(removed, 20);
+  for (int threads : {0, 1, 2, 3}) {
+    DepthMap m = map;
+    ThreadPool pool(std::max(1, threads));
+    RegularizeMap(p, cam, threads == 0 ? nullptr : &pool, &m);
+    ASSERT_EQ(m.size(), want.size());
+    for (std::size_t i = 0; i < want.size(); ++i) {
+      ASSERT_EQ(m.points()[i].inv_depth, want[i]) << "point " << i << " threads " << threads;
     }
   }
 }
