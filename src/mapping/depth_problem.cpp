@@ -29,6 +29,52 @@ void DepthProblem::Set(const Vec2& x_left, const SE3& T_obs_virtual) {
   t_ = T_obs_virtual.translation();
 }
 
+namespace {
+
+bool CpuHasAvx() {
+  static const bool has = __builtin_cpu_supports("avx");
+  return has;
+}
+
+/// DepthProblem::Patch for w + 1 <= 16 with AVX: the same horizontal-then-vertical blend, four
+/// doubles per operation (each operation is the correctly rounded IEEE one, so the patch is
+/// bit-identical to the SSE2 / scalar path). Rows whose 16-byte load would pass the image's right
+/// edge are widened byte by byte.
+__attribute__((target("avx"))) void PatchAvx(const cv::Mat& img, int r0, int c0, int w, int h, double q1, double q2,
+                                            double q3, double q4, double* hrow, double* src, double* out) {
+  const __m256d q1v = _mm256_set1_pd(q1), q2v = _mm256_set1_pd(q2), q3v = _mm256_set1_pd(q3),
+                q4v = _mm256_set1_pd(q4);
+  const bool wide = c0 + 16 <= img.cols;
+  for (int y = 0; y <= h; ++y) {
+    const uint8_t* a = img.ptr<uint8_t>(r0 + y) + c0;
+    if (wide) {
+      const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(a));
+      _mm256_storeu_pd(src, _mm256_cvtepi32_pd(_mm_cvtepu8_epi32(v)));
+      _mm256_storeu_pd(src + 4, _mm256_cvtepi32_pd(_mm_cvtepu8_epi32(_mm_srli_si128(v, 4))));
+      _mm256_storeu_pd(src + 8, _mm256_cvtepi32_pd(_mm_cvtepu8_epi32(_mm_srli_si128(v, 8))));
+      _mm256_storeu_pd(src + 12, _mm256_cvtepi32_pd(_mm_cvtepu8_epi32(_mm_srli_si128(v, 12))));
+    } else {
+      for (int k = 0; k <= w; ++k) src[k] = a[k];
+    }
+    double* o = hrow + y * w;
+    int k = 0;
+    for (; k + 3 < w; k += 4) {
+      _mm256_storeu_pd(o + k, _mm256_add_pd(_mm256_mul_pd(q1v, _mm256_loadu_pd(src + k)),
+                                            _mm256_mul_pd(q2v, _mm256_loadu_pd(src + k + 1))));
+    }
+    for (; k < w; ++k) o[k] = q1 * src[k] + q2 * src[k + 1];
+  }
+  const int n = w * h;
+  int k = 0;
+  for (; k + 3 < n; k += 4) {
+    _mm256_storeu_pd(out + k, _mm256_add_pd(_mm256_mul_pd(q3v, _mm256_loadu_pd(hrow + k)),
+                                            _mm256_mul_pd(q4v, _mm256_loadu_pd(hrow + k + w))));
+  }
+  for (; k < n; ++k) out[k] = q3 * hrow[k] + q4 * hrow[k + w];
+}
+
+}  // namespace
+
 bool DepthProblem::Warp(double rho, Vec2* x1, Vec2* x2) const {
   if (!(rho > 0.0)) return false;
   const Vec3 p = R_ * cam_.Backproject(x_, rho) + t_;
@@ -59,6 +105,10 @@ bool DepthProblem::Patch(const cv::Mat& img, const Vec2& x, double* out) const {
   // so the same rounding) as blending the four corners per output pixel.
   double* hrow = hrow_.data();
   double* src = src_.data();
+  if (w + 1 <= 16 && CpuHasAvx()) {
+    PatchAvx(img, r0, c0, w, h, q1, q2, q3, q4, hrow, src, out);
+    return true;
+  }
   const __m128d q1v = _mm_set1_pd(q1), q2v = _mm_set1_pd(q2), q3v = _mm_set1_pd(q3), q4v = _mm_set1_pd(q4);
   for (int y = 0; y <= h; ++y) {
     const uint8_t* a = img.ptr<uint8_t>(r0 + y) + c0;
@@ -133,7 +183,7 @@ namespace {
     if (!(std::abs(s2 - s2_prev) / s2_prev > 0.05)) break;           \
   }
 
-void StudentTWeightsSse2(const double* rr, const double* r, int n, double nu, double s2_prior, double* f) {
+double StudentTWeightsSse2(const double* rr, const double* r, int n, double nu, double s2_prior, double* f) {
   auto lane_sum = [rr, n](double a) {
     const __m128d av = _mm_set1_pd(a);
     __m128d acc = _mm_setzero_pd();
@@ -152,16 +202,23 @@ void StudentTWeightsSse2(const double* rr, const double* r, int n, double nu, do
   const double a = nu * s2, b = (nu + 1.0) * s2;
   const __m128d av = _mm_set1_pd(a), bv = _mm_set1_pd(b);
   int k = 0;
+  double ss = 0.0;
   for (; k + 1 < n; k += 2) {
     const __m128d w = _mm_sqrt_pd(_mm_div_pd(bv, _mm_add_pd(av, _mm_loadu_pd(rr + k))));
     _mm_storeu_pd(f + k, _mm_mul_pd(w, _mm_loadu_pd(r + k)));
+    ss += f[k] * f[k];
+    ss += f[k + 1] * f[k + 1];
   }
-  if (k < n) f[k] = std::sqrt(b / (a + rr[k])) * r[k];
+  if (k < n) {
+    f[k] = std::sqrt(b / (a + rr[k])) * r[k];
+    ss += f[k] * f[k];
+  }
+  return ss;
 }
 
 // AVX (no FMA: every operation is the correctly rounded IEEE one of the SSE2 version).
-__attribute__((target("avx"))) void StudentTWeightsAvx(const double* rr, const double* r, int n, double nu,
-                                                       double s2_prior, double* f) {
+__attribute__((target("avx"))) double StudentTWeightsAvx(const double* rr, const double* r, int n, double nu,
+                                                         double s2_prior, double* f) {
   auto lane_sum = [rr, n](double a) __attribute__((target("avx"))) {
     const __m256d av4 = _mm256_set1_pd(a);
     __m128d acc = _mm_setzero_pd();
@@ -187,23 +244,27 @@ __attribute__((target("avx"))) void StudentTWeightsAvx(const double* rr, const d
   const double a = nu * s2, b = (nu + 1.0) * s2;
   const __m256d av = _mm256_set1_pd(a), bv = _mm256_set1_pd(b);
   int k = 0;
+  double ss = 0.0;
   for (; k + 3 < n; k += 4) {
     const __m256d w = _mm256_sqrt_pd(_mm256_div_pd(bv, _mm256_add_pd(av, _mm256_loadu_pd(rr + k))));
     _mm256_storeu_pd(f + k, _mm256_mul_pd(w, _mm256_loadu_pd(r + k)));
+    ss += f[k] * f[k];
+    ss += f[k + 1] * f[k + 1];
+    ss += f[k + 2] * f[k + 2];
+    ss += f[k + 3] * f[k + 3];
   }
-  for (; k < n; ++k) f[k] = std::sqrt(b / (a + rr[k])) * r[k];
+  for (; k < n; ++k) {
+    f[k] = std::sqrt(b / (a + rr[k])) * r[k];
+    ss += f[k] * f[k];
+  }
+  return ss;
 }
 
 #undef TSB_IRLS_SCALE
 
-bool CpuHasAvx() {
-  static const bool has = __builtin_cpu_supports("avx");
-  return has;
-}
-
 }  // namespace
 
-bool DepthProblem::Evaluate(double rho, double* f) const {
+bool DepthProblem::Evaluate(double rho, double* f, double* sum_sq) const {
   const int n = num_residuals();
   const double nu = params_.nu;
   const double s2_prior = params_.scale * params_.scale;
@@ -212,29 +273,35 @@ bool DepthProblem::Evaluate(double rho, double* f) const {
     const double w = (nu + 1.0) / (nu + 255.0 * 255.0 / s2_prior);
     const double v = std::sqrt(w) * 255.0;
     std::fill(f, f + n, v);
+    if (sum_sq != nullptr) {
+      double ss = 0.0;
+      for (int k = 0; k < n; ++k) ss += f[k] * f[k];
+      *sum_sq = ss;
+    }
     return false;
   }
   double* rr = r2_.data();
   for (int k = 0; k < n; ++k) rr[k] = r[k] * r[k];
-  if (CpuHasAvx()) {
-    StudentTWeightsAvx(rr, r, n, nu, s2_prior, f);
-  } else {
-    StudentTWeightsSse2(rr, r, n, nu, s2_prior, f);
-  }
+  // The sum of squares rides along the weighting loop (the same sequential order as a plain
+  // loop over f), where it overlaps the divisions and square roots instead of following them.
+  const double ss = CpuHasAvx() ? StudentTWeightsAvx(rr, r, n, nu, s2_prior, f)
+                                : StudentTWeightsSse2(rr, r, n, nu, s2_prior, f);
+  if (sum_sq != nullptr) *sum_sq = ss;
   return true;
 }
 
 namespace {
 
-double Norm(const std::vector<double>& v) {
-  double s = 0.0;
-  for (double x : v) s += x * x;
-  return std::sqrt(s);
-}
-double Dot(const std::vector<double>& a, const std::vector<double>& b) {
-  double s = 0.0;
-  for (std::size_t i = 0; i < a.size(); ++i) s += a[i] * b[i];
-  return s;
+/// J.J and J.f, each summed in increasing k (as two plain dot-product loops), in one pass: the two
+/// dependent add chains run side by side.
+void Dots(const std::vector<double>& J, const std::vector<double>& f, double* jtj, double* jtf) {
+  double a = 0.0, b = 0.0;
+  for (std::size_t i = 0; i < J.size(); ++i) {
+    a += J[i] * J[i];
+    b += J[i] * f[i];
+  }
+  *jtj = a;
+  *jtf = b;
 }
 
 /// Statuses of Eigen's (unsupported, NonLinearOptimization) LevenbergMarquardtSpace.
@@ -265,9 +332,10 @@ class Lm1d {
 
   void Init(double x) {
     x_ = x;
-    problem_.Evaluate(x_, f_.data());
+    double ss = 0.0;
+    problem_.Evaluate(x_, f_.data(), &ss);
     nfev_ = 1;
-    fnorm_ = Norm(f_);
+    fnorm_ = std::sqrt(ss);
     iter_ = 1;
     par_ = 0.0;
     delta_ = 0.0;
@@ -284,9 +352,9 @@ class Lm1d {
     problem_.Evaluate(x_ + h, fh_.data());
     nfev_ += 2;
     for (std::size_t k = 0; k < J_.size(); ++k) J_[k] = (fh_[k] - f_[k]) / h;
-    jtj_ = Dot(J_, J_);
+    double jtf = 0.0;
+    Dots(J_, f_, &jtj_, &jtf);
     const double jnorm = std::sqrt(jtj_);
-    const double jtf = Dot(J_, f_);
     if (iter_ == 1) {
       diag_ = jnorm == 0.0 ? 1.0 : jnorm;
       xnorm = diag_ * std::abs(x_);
@@ -311,9 +379,10 @@ class Lm1d {
       const double pnorm = diag_ * std::abs(p);
       if (iter_ == 1) delta_ = std::min(delta_, pnorm);
       const double x_new = x_ + p;
-      problem_.Evaluate(x_new, fnew_.data());
+      double ss1 = 0.0;
+      problem_.Evaluate(x_new, fnew_.data(), &ss1);
       ++nfev_;
-      const double fnorm1 = Norm(fnew_);
+      const double fnorm1 = std::sqrt(ss1);
       double actred = -1.0;
       if (0.1 * fnorm1 < fnorm_) actred = 1.0 - (fnorm1 / fnorm_) * (fnorm1 / fnorm_);
       const double temp1 = (jnorm * std::abs(p) / fnorm_) * (jnorm * std::abs(p) / fnorm_);

@@ -54,8 +54,9 @@ class DepthProblem {
   void SetSecondView(const Mat34& P2) { P2_ = P2; }
   int num_residuals() const { return params_.patch_width * params_.patch_height; }
   /// Weighted residuals f (size num_residuals()). False if the warp or a patch left the image
-  /// (then f_k = sqrt(w(255)) 255 with the prior scale, as ESVO).
-  bool Evaluate(double rho, double* f) const;
+  /// (then f_k = sqrt(w(255)) 255 with the prior scale, as ESVO). `sum_sq` (optional):
+  /// sum_k f_k^2, summed in increasing k.
+  bool Evaluate(double rho, double* f, double* sum_sq = nullptr) const;
   /// Raw residuals r_k = TS_left - TS_right; false if the warp/patch is outside.
   bool RawResiduals(double rho, double* r) const;
   const DepthProblemParams& params() const { return params_; }
