@@ -311,6 +311,72 @@ __attribute__((target("avx"))) uint32_t* CompatibleAvx(const RegPoints& q, uint3
   return out;
 }
 
+/// Fusion chains of the sorted close sets, eight at a time in two AVX registers of four lanes
+/// (the operations of RegLanes::Fuse, lane-wise): groups of order[g..g+8) with ascending lengths;
+/// returns the first group index not done. Lanes 1-3 of each register finish their longer chains
+/// with RegFuse.
+__attribute__((target("avx"))) std::size_t FuseChainsAvx(const RegPoints& q, const uint32_t* cl,
+                                                         const std::pair<uint32_t, uint32_t>* spans,
+                                                         const std::size_t* who, const uint32_t* order,
+                                                         std::size_t n_order, double* rho_new) {
+  struct Lanes4 {
+    __m256d nu, rho, s2;
+  };
+  auto load = [&q](const uint32_t* const* p, uint32_t k, __m256d* nu, __m256d* rho, __m256d* s2)
+                  __attribute__((target("avx"))) {
+    *nu = _mm256_set_pd(q.nu[p[3][k]], q.nu[p[2][k]], q.nu[p[1][k]], q.nu[p[0][k]]);
+    *rho = _mm256_set_pd(q.inv_depth[p[3][k]], q.inv_depth[p[2][k]], q.inv_depth[p[1][k]], q.inv_depth[p[0][k]]);
+    *s2 = _mm256_set_pd(q.scale2[p[3][k]], q.scale2[p[2][k]], q.scale2[p[1][k]], q.scale2[p[0][k]]);
+  };
+  auto fuse = [&load](const uint32_t* const* p, uint32_t k, Lanes4* L) __attribute__((target("avx"))) {
+    __m256d qnu, qrho, qs2;
+    load(p, k, &qnu, &qrho, &qs2);
+    const __m256d n = _mm256_min_pd(qnu, L->nu);
+    const __m256d s2_sum = _mm256_add_pd(L->s2, qs2);
+    const __m256d mu = _mm256_div_pd(_mm256_add_pd(_mm256_mul_pd(qs2, L->rho), _mm256_mul_pd(L->s2, qrho)), s2_sum);
+    const __m256d d = _mm256_sub_pd(L->rho, qrho);
+    const __m256d t = _mm256_div_pd(_mm256_add_pd(n, _mm256_div_pd(_mm256_mul_pd(d, d), s2_sum)),
+                                    _mm256_add_pd(n, _mm256_set1_pd(1.0)));
+    L->s2 = _mm256_div_pd(_mm256_mul_pd(t, _mm256_mul_pd(L->s2, qs2)), s2_sum);
+    L->nu = n;
+    L->rho = mu;
+  };
+  auto finish = [&](const Lanes4& L, const uint32_t* s, uint32_t from) __attribute__((target("avx"))) {
+    double nu[4], rho[4], s2[4];
+    _mm256_storeu_pd(nu, L.nu);
+    _mm256_storeu_pd(rho, L.rho);
+    _mm256_storeu_pd(s2, L.s2);
+    rho_new[who[s[0]]] = rho[0];  // the shortest chain of the register ended at `from`
+    for (int j = 1; j < 4; ++j) {
+      for (uint32_t k = spans[s[j]].first + from; k < spans[s[j]].second; ++k) RegFuse(q, cl[k], &nu[j], &rho[j], &s2[j]);
+      rho_new[who[s[j]]] = rho[j];
+    }
+  };
+  std::size_t g = 0;
+  for (; g + 8 <= n_order; g += 8) {
+    const uint32_t* s = order + g;
+    const uint32_t* p[8];
+    uint32_t len[8];
+    for (int j = 0; j < 8; ++j) {
+      p[j] = cl + spans[s[j]].first;
+      len[j] = spans[s[j]].second - spans[s[j]].first;
+    }
+    Lanes4 A, B;
+    load(p, 0, &A.nu, &A.rho, &A.s2);
+    load(p + 4, 0, &B.nu, &B.rho, &B.s2);
+    uint32_t k = 1;
+    for (; k < len[0]; ++k) {
+      fuse(p, k, &A);
+      fuse(p + 4, k, &B);
+    }
+    const uint32_t ka = k;
+    for (; k < len[4]; ++k) fuse(p + 4, k, &B);
+    finish(A, s, ka);
+    finish(B, s + 4, k);
+  }
+  return g;
+}
+
 bool RegCpuHasAvx() {
   static const bool has = __builtin_cpu_supports("avx");
   return has;
@@ -366,7 +432,7 @@ void RegularizeMap(const RegularizationParams& params, const RectifiedCamera& ca
   // sorted by length and run two per SSE2 register, two registers at a time, which fills the
   // divider instead of waiting on its latency. Each point's arithmetic is exactly the sequential
   // one.
-  constexpr std::size_t kBatch = 32;
+  constexpr std::size_t kBatch = 128;
   struct Scratch {
     std::vector<uint32_t> close;
     std::vector<std::pair<uint32_t, uint32_t>> spans;  // [begin, end) in `close`
@@ -407,8 +473,8 @@ void RegularizeMap(const RegularizationParams& params, const RectifiedCamera& ca
         out = avx ? CompatibleAvx(nb, j0, j1, rho_c, ts, out) : CompatibleSse2(nb, j0, j1, rho_c, ts, out);
       }
       const std::size_t n_close = static_cast<std::size_t>(out - (close.data() + begin));
-      if (!(static_cast<int>(n_close) > params.min_close)) {
-        rho_new[i] = -1.0;
+      if (!(static_cast<int>(n_close) > params.min_close) || n_close == 0) {
+        rho_new[i] = static_cast<int>(n_close) > params.min_close ? 0.0 : -1.0;  // empty set: rho_post = 0
         close.resize(begin);
         continue;
       }
@@ -428,7 +494,7 @@ void RegularizeMap(const RegularizationParams& params, const RectifiedCamera& ca
       for (uint32_t k = spans[s].first + from; k < spans[s].second; ++k) RegFuse(nb, cl[k], &nu_p, &rho_p, &s2_p);
       rho_new[who[s]] = rho_p;
     };
-    std::size_t g = 0;
+    std::size_t g = avx ? FuseChainsAvx(nb, cl, spans.data(), who.data(), order.data(), order.size(), rho_new.data()) : 0;
     for (; g + 4 <= order.size(); g += 4) {
       // Lengths ascending: len[0] <= len[1] <= len[2] <= len[3].
       const uint32_t s[4] = {order[g], order[g + 1], order[g + 2], order[g + 3]};
