@@ -20,9 +20,11 @@
 #include <string>
 
 #include "the_sean/geometry/calibration_io.hpp"
+#include "the_sean/mapping/depth_fusion.hpp"
 #include "the_sean/mapping/depth_problem.hpp"
 #include "the_sean/mapping/mapper.hpp"
 #include "the_sean/util/rng.hpp"
+#include "the_sean/util/thread_pool.hpp"
 
 namespace the_sean {
 namespace {
@@ -312,6 +314,50 @@ void BM_RefineCeres(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * s.pixels.size());
 }
 BENCHMARK(BM_RefineCeres)->Unit(benchmark::kMillisecond);
+
+// --- Regularisation of a DSEC-sized depth frame (ESVO DSEC preset: radius 20, 32 / 32). -------
+// A 640 x 480 frame with 25 % of the pixels holding two noisy depth layers, inserted in a
+// scrambled order (as fusion produces them). Single-threaded unless `threads` says otherwise.
+void BM_RegularizeDsec(benchmark::State& state) {
+  const StereoRig rig =
+      LoadDsecCamToCam(std::string(TSB_SHARED_DATA_DIR) + "/calib/dsec/zurich_city_04_a/cam_to_cam.yaml");
+  const RectifiedCamera cam = RectifiedCamera::FromRig(rig);
+  std::vector<DepthPoint> pts;
+  Rng rng(3);
+  for (int r = 0; r < cam.height; ++r) {
+    for (int c = 0; c < cam.width; ++c) {
+      if (rng.Uniform() > 0.25) continue;
+      DepthPoint p;
+      p.x = Vec2(c, r);
+      p.inv_depth = (c < cam.width / 2 ? 0.1 : 0.05) + 0.003 * rng.Normal();
+      p.nu = rng.Uniform(2.2, 6.0);
+      p.scale2 = std::pow(10.0, rng.Uniform(-6.0, -5.0));
+      p.variance = p.nu / (p.nu - 2.0) * p.scale2;
+      p.p_cam = cam.Backproject(p.x, p.inv_depth);
+      pts.push_back(p);
+    }
+  }
+  DepthMap map(cam.width, cam.height);
+  for (std::size_t k = 0; k < pts.size(); ++k) {
+    const DepthPoint& p = pts[(k * 7919) % pts.size()];
+    map.Insert(static_cast<int>(p.x.y()), static_cast<int>(p.x.x()), p);
+  }
+  ThreadPool pool(static_cast<int>(state.range(0)));
+  RegularizationParams rp;
+  rp.radius = 20;
+  rp.min_neighbours = 32;
+  rp.min_close = 32;
+  for (auto _ : state) {
+    state.PauseTiming();
+    DepthMap m = map;
+    state.ResumeTiming();
+    RegularizeMap(rp, cam, &pool, &m);
+    benchmark::DoNotOptimize(m.size());
+  }
+  state.counters["points"] = static_cast<double>(map.size());
+  state.SetItemsProcessed(state.iterations() * map.size());
+}
+BENCHMARK(BM_RegularizeDsec)->MeasureProcessCPUTime()->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace the_sean
