@@ -629,5 +629,48 @@ TEST_F(RpgErrors, MissingFilesAndCalibrationKeys) {
   EXPECT_TRUE(ThrowsDataError([&] { OpenSequence(seq_); }, {seq_, "no calibration found", "calib/left.yaml"}));
 }
 
+/// The stereo protocol of the three writers (internal::PairWriter): Close completes the files
+/// once (a second Close is a no-op), an Append after Close is an InternalError naming the
+/// sequence folder (DSEC, RPG) or the events file (MVSEC); the final files are untouched by it.
+TEST(StereoWriters, AppendAfterCloseNamesTheOutputAndSecondCloseIsANoOp) {
+  TempDir dir("writer_close");
+  testing::EventSpec spec;
+  spec.n_per_camera = 200;
+  spec.t0_ns = kNsPerSec;
+  struct Case {
+    std::string name;   // in the error message
+    std::string check;  // a file that exists once closed
+    std::function<std::unique_ptr<StereoEventWriter>()> make;
+    StereoRig rig;
+  };
+  const std::string dsec = dir.path() + "/dsec", mvsec = dir.path() + "/mvsec", rpg = dir.path() + "/rpg";
+  DsecWriteOptions o;
+  o.compress = false;
+  o.t_offset_us = 0;
+  const std::vector<Case> cases = {
+      {dsec, dsec + "/calibration/cam_to_cam.yaml", [&] { return MakeDsecWriter(dsec, testing::DsecRig(), o); },
+       testing::DsecRig()},
+      {mvsec + "/indoor_flying1_data.hdf5", mvsec + "/indoor_flying1_data.hdf5",
+       [&] { return MakeMvsecWriter(mvsec, "indoor_flying1", testing::MvsecRig()); }, testing::MvsecRig()},
+      {rpg, rpg + "/events_right.txt", [&] { return MakeRpgWriter(rpg, testing::RpgRig()); }, testing::RpgRig()},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    const StereoEvents events = testing::MakeEvents(spec, c.rig);
+    auto w = c.make();
+    testing::WriteAll(w.get(), events, 2 * kNsPerMs);  // appends, then closes
+    ASSERT_TRUE(fs::exists(c.check));
+    const std::string bytes = testing::ReadBytes(c.check);
+    EXPECT_NO_THROW(w->Close());
+    try {
+      w->Append(events);
+      ADD_FAILURE() << "no exception thrown";
+    } catch (const InternalError& e) {
+      EXPECT_EQ(std::string(e.what()), c.name + ": Append after Close");
+    }
+    EXPECT_EQ(testing::ReadBytes(c.check), bytes);
+  }
+}
+
 }  // namespace
 }  // namespace the_sean

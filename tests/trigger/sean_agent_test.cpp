@@ -233,6 +233,26 @@ TEST(SeanLoss, HuberAndSquaredError) {
   }
 }
 
+/// Network options of the small agents below: `hidden` LI neurons, 4 px cells.
+SeanNetworkOptions SmallNet(int hidden) {
+  SeanNetworkOptions no;
+  no.hidden = hidden;
+  no.cell_px = 4;
+  return no;
+}
+
+/// Central difference (loss(x + h) - loss(x - h)) / (stored step) of `loss` in *x; restores *x.
+template <class Loss>
+double CentralDifference(double* x, double h, Loss loss) {
+  const double x0 = *x, xp = x0 + h, xm = x0 - h;
+  *x = xp;
+  const double lp = loss();
+  *x = xm;
+  const double lm = loss();
+  *x = x0;
+  return (lp - lm) / (xp - xm);
+}
+
 /// Agent with a filled replay from a toy stream (rewards random).
 std::unique_ptr<SeanAgent> FilledAgent(const SeanNetworkOptions& no, const SeanLearnOptions& lo, int n, uint64_t seed) {
   auto agent = std::make_unique<SeanAgent>(no, lo, 40, 30, seed);
@@ -247,9 +267,7 @@ std::unique_ptr<SeanAgent> FilledAgent(const SeanNetworkOptions& no, const SeanL
 
 TEST(SeanAgent, BatchGradientMatchesFiniteDifferences) {
   for (auto loss : {SeanLoss::kHuber, SeanLoss::kMse}) {
-    SeanNetworkOptions no;
-    no.hidden = 8;
-    no.cell_px = 4;
+    const SeanNetworkOptions no = SmallNet(8);
     SeanLearnOptions lo;
     lo.loss = loss;
     lo.discount = 0.6;  // target network in the targets (held fixed by the derivative)
@@ -280,15 +298,9 @@ TEST(SeanAgent, BatchGradientMatchesFiniteDifferences) {
     for (int a = 0; a < 2; ++a) {
       for (int j = 0; j < net.hidden(); ++j) {
         for (Eigen::MatrixXd* p : {&net.head_w(), &net.head_b()}) {
-          double& x = (*p)(a, j);
-          const double x0 = x;
-          x = x0 + h;
-          const double lp = loss_fn();
-          x = x0 - h;
-          const double lm = loss_fn();
-          x = x0;
+          const double fd = CentralDifference(&(*p)(a, j), h, loss_fn);
           const double analytic = (p == &net.head_w()) ? g.head_w(a, j) : g.head_b(a, j);
-          EXPECT_NEAR(analytic, (lp - lm) / (2 * h), 1e-6 + 1e-5 * std::abs(analytic));
+          EXPECT_NEAR(analytic, fd, 1e-6 + 1e-5 * std::abs(analytic));
           ++checked;
         }
       }
@@ -296,14 +308,7 @@ TEST(SeanAgent, BatchGradientMatchesFiniteDifferences) {
     for (std::size_t k = 0; k < g.rows().size(); k += 3) {
       const int32_t r = g.rows()[k];
       for (int j = 0; j < net.hidden(); j += 2) {
-        double& w = net.W(r, j);
-        const double w0 = w, wp = w0 + 1e-6, wm = w0 - 1e-6;
-        w = wp;
-        const double lp = loss_fn();
-        w = wm;
-        const double lm = loss_fn();
-        w = w0;
-        const double fd = (lp - lm) / (wp - wm);
+        const double fd = CentralDifference(&net.W(r, j), h, loss_fn);
         EXPECT_NEAR(g.RowData(k)[j], fd, 1e-6 + 1e-5 * std::abs(fd));
         ++checked;
       }
@@ -313,9 +318,7 @@ TEST(SeanAgent, BatchGradientMatchesFiniteDifferences) {
 }
 
 TEST(SeanAgent, FusedUpdateEqualsMaterialisedGradientStep) {
-  SeanNetworkOptions no;
-  no.hidden = 16;
-  no.cell_px = 4;
+  const SeanNetworkOptions no = SmallNet(16);
   SeanLearnOptions lo;
   lo.grad_clip_norm = 0.05;  // small, so clipping is active
   auto agent = FilledAgent(no, lo, 20, 4);
@@ -365,9 +368,7 @@ TEST(SeanAgent, FusedUpdateEqualsMaterialisedGradientStep) {
 }
 
 TEST(SeanAgent, TargetNetworkSyncsEveryKSteps) {
-  SeanNetworkOptions no;
-  no.hidden = 8;
-  no.cell_px = 4;
+  const SeanNetworkOptions no = SmallNet(8);
   SeanLearnOptions lo;
   lo.discount = 0.5;
   lo.target_sync_steps = 3;
