@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Realism table of generated digital twins (results/twins/realism.md).
 
-Usage: realism.py TWIN_ROOT [--bench BIN] [--checks]
+Usage: realism.py TWIN_ROOT [--bench BIN] [--checks] [--only P1,P2,...]
 Reads TWIN_ROOT/<preset>/twin.yaml (the simulator's own statistics), TWIN_ROOT/<preset>.err
 (/usr/bin/time line "TIME <preset> wall_s=.. user_s=.. sys_s=.."), the folder size, and with
 --checks runs `the_sean_bench info` (event counts as read back by the readers) and
@@ -42,8 +42,11 @@ def main():
     if "--bench" in sys.argv:
         bench = sys.argv[sys.argv.index("--bench") + 1]
     checks = "--checks" in sys.argv
+    only = PRESETS
+    if "--only" in sys.argv:
+        only = sys.argv[sys.argv.index("--only") + 1].split(",")
     rows, chk = [], []
-    for p in PRESETS:
+    for p in [q for q in PRESETS if q in only]:
         d = os.path.join(root, p)
         y = os.path.join(d, "twin.yaml")
         if not os.path.exists(y):
