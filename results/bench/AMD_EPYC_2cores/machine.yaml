@@ -1,5 +1,5 @@
 cpu: "AMD EPYC"
 cores: 2
 memory_gib: 23.5
-date: 2026-12-14T23:46:25Z
-commit: b464190
+date: 2026-12-15T05:52:58Z
+commit: 6ad0435

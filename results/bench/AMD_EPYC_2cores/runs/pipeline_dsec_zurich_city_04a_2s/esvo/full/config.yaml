@@ -23,7 +23,7 @@ adaptive_accumulation:
   check_every_events: 10
 mapping:
   method: esvo
-  inv_depth_min: 0.001
+  inv_depth_min: 0.02
   inv_depth_max: 0.25
   process_event_num: 10000
   event_window_ms: 10
@@ -36,8 +36,11 @@ mapping:
   bm_max_disparity: 150
   bm_step: 1
   bm_zncc_threshold: 0.1
+  bm_subpixel: false
+  bm_uniqueness: 0
+  bm_lr_tolerance: -1
   residual_vis_threshold: 30
-  stdvar_vis_threshold: 1
+  stdvar_vis_threshold: 0.005
   age_vis_threshold: 1
   fusion_radius: 1
   fusion_strategy: const_frames
@@ -66,6 +69,7 @@ mapping:
   aa_process_event_num: 1000
   aa_cells_x: 4
   aa_cells_y: 3
+  aa_sort_recency: false
   min_step_points: 100
   sampling_seed: 1
   eta_select_points: 0.1
@@ -83,7 +87,7 @@ tracking:
   max_iterations: 10
   huber_threshold: 50
   solver: esvo_minibatch
-  motion_prior: zero
+  motion_prior: constant_velocity
   min_valid_fraction: 0.1
   min_points: 300
   border_px: 1
@@ -104,7 +108,7 @@ trigger:
     max_idle_ticks: 0
   sean:
     network:
-      cell_px: 0
+      cell_px: 16
       split_polarity: false
       input_gain: 2
       learn_input_gain: false
@@ -122,7 +126,7 @@ trigger:
       replay_capacity: 10
       batch_size: 32
       learn_start: 1
-      train_every_ticks: 1
+      train_every_ticks: 5
       learning_rate: 0.2
       grad_clip_norm: 10
       loss: huber
@@ -133,8 +137,10 @@ trigger:
       epsilon_decay: 0.001
       epsilon_schedule: linear
       epsilon_min: 0.01
+      epsilon_clock: decision
       reward_scale: 4
       q_zero: -1
+      off_counterfactual: false
     reward:
       normalize: true
       norm_rate: 0.01
