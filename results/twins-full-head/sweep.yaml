@@ -1,7 +1,7 @@
 name: twins-head
 binary: /work/lead2/build/apps/the_sean_bench
 out: /work/main/results/twins-full-head
-seeds: 2
+seeds: 3
 threads: 1
 sequences:
 - name: dsec_zurich_city_04b
@@ -22,6 +22,8 @@ sequences:
   path: /work/tw/full/rpg_bin
 - name: rpg_desk
   path: /work/tw/full/rpg_desk
+- name: dsec_zurich_city_04a
+  path: /work/tw/full/dsec_zurich_city_04a
 methods:
 - name: ts-the-sean
   method: ts-the-sean

@@ -23,4 +23,4 @@ command:
 - --threads
 - '1'
 - --quiet
-index: 39
+index: 58

@@ -23,4 +23,4 @@ command:
 - --threads
 - '1'
 - --quiet
-index: 72
+index: 107

@@ -1,0 +1,26 @@
+id: rpg_box__esvo2__s2
+sequence: rpg_box
+variant: esvo2
+method: esvo2
+sean: null
+seed: 2
+params: {}
+threads: 1
+dataset: rpg
+paper_name: box
+sequence_path: /work/tw/full/rpg_box
+gt: /work/tw/full/rpg_box/groundtruth.txt
+command:
+- /work/lead2/build/apps/the_sean_bench
+- run
+- /work/tw/full/rpg_box
+- --method
+- esvo2
+- --out
+- /work/main/results/twins-full-head/runs/rpg_box__esvo2__s2
+- --seed
+- '2'
+- --threads
+- '1'
+- --quiet
+index: 72

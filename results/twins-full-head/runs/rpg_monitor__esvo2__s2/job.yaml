@@ -1,0 +1,26 @@
+id: rpg_monitor__esvo2__s2
+sequence: rpg_monitor
+variant: esvo2
+method: esvo2
+sean: null
+seed: 2
+params: {}
+threads: 1
+dataset: rpg
+paper_name: monitor
+sequence_path: /work/tw/full/rpg_monitor
+gt: /work/tw/full/rpg_monitor/groundtruth.txt
+command:
+- /work/lead2/build/apps/the_sean_bench
+- run
+- /work/tw/full/rpg_monitor
+- --method
+- esvo2
+- --out
+- /work/main/results/twins-full-head/runs/rpg_monitor__esvo2__s2
+- --seed
+- '2'
+- --threads
+- '1'
+- --quiet
+index: 84
