@@ -1,31 +1,64 @@
 #!/usr/bin/python3
-"""Seed means and mean changes of the SEAN methods vs their baselines from a sweep runs.csv.
+"""Seed means and mean changes of the SEAN methods vs their baselines from sweep runs.csv files (methods by the sweep variant name).
 
-Usage: /usr/bin/python3 -B results/twins-full-head/aggregate.py results/twins-full-head/runs.csv
+Usage: /usr/bin/python3 -B results/twins-full-head/aggregate.py RUNS.csv [RUNS.csv ...]
+           [--pair SEAN:BASELINE ...]   (default: ts-the-sean:esvo aa-the-sean:esvo2)
+Several runs.csv files are pooled (e.g. a variant sweep and the baselines of twins-full-head).
+Prints, per pair, the mean over the twins of (SEAN seed mean - baseline seed mean) / baseline seed
+mean for APE RMS, TTR and MTR, with and without the 04a twin, the twins whose APE is worse by
+> 10 %, then one Markdown row per twin (mean±std over seeds / TTR / MTR, summed reinits).
 """
-import csv,collections,statistics as st,sys
-rows=list(csv.DictReader(open(sys.argv[1])))
-d=collections.defaultdict(list); re_=collections.defaultdict(int)
-for r in rows:
-    if r['status']!='ok': continue
-    d[(r['sequence'],r['method'])].append((float(r['ape_rms_cm']),float(r['ttr_pct']),float(r['mtr_pct'])))
-    re_[r['sequence']]+=int(r['reinits'])
-seqs=sorted(set(k[0] for k in d))
-def m(x,i): return st.mean(v[i] for v in x)
-def sd(x,i): return st.stdev([v[i] for v in x]) if len(x)>1 else 0.0
-for pair in (('ts-the-sean','esvo'),('aa-the-sean','esvo2')):
-  for subset in ('all','no04a'):
-    ch=[[],[],[]]; worse=[]
-    for s in seqs:
-        if subset=='no04a' and s.endswith('04a'): continue
-        a=d[(s,pair[0])]; b=d[(s,pair[1])]
-        for i in range(3): ch[i].append(100*(m(a,i)-m(b,i))/m(b,i))
-        if ch[0][-1]>10: worse.append('%s %+.0f%%'%(s,ch[0][-1]))
-    print(pair,subset,len(ch[0]),'APE %+.1f TTR %+.1f MTR %+.1f'%tuple(st.mean(c) for c in ch),'worse:',worse)
+import argparse
+import collections
+import csv
+import statistics as st
+
+ap = argparse.ArgumentParser()
+ap.add_argument("runs", nargs="+")
+ap.add_argument("--pair", action="append", default=None)
+a = ap.parse_args()
+pairs = [tuple(p.split(":")) for p in (a.pair or ["ts-the-sean:esvo", "aa-the-sean:esvo2"])]
+
+d = collections.defaultdict(list)
+reinits = collections.defaultdict(int)
+for path in a.runs:
+    for r in csv.DictReader(open(path)):
+        if r["status"] != "ok":
+            continue
+        d[(r["sequence"], r["variant"])].append((float(r["ape_rms_cm"]), float(r["ttr_pct"]), float(r["mtr_pct"])))
+        reinits[(r["sequence"], r["variant"])] += int(r["reinits"])
+
+
+def mean(x, i):
+    return st.mean(v[i] for v in x)
+
+
+def std(x, i):
+    return st.stdev([v[i] for v in x]) if len(x) > 1 else 0.0
+
+
+methods = []
+for p in pairs:
+    methods += [m for m in (p[1], p[0]) if m not in methods]
+seqs = sorted(s for s in set(k[0] for k in d) if all((s, m) in d for m in methods))
+for sean, base in pairs:
+    for subset in ("all", "without 04a"):
+        ch = [[], [], []]
+        worse = []
+        for s in seqs:
+            if subset != "all" and s.endswith("04a"):
+                continue
+            x, b = d[(s, sean)], d[(s, base)]
+            for i in range(3):
+                ch[i].append(100 * (mean(x, i) - mean(b, i)) / mean(b, i))
+            if ch[0][-1] > 10:
+                worse.append("%s %+.0f%%" % (s, ch[0][-1]))
+        print("%s vs %s, %s (%d twins): APE %+.1f %%, TTR %+.1f %%, MTR %+.1f %%; APE worse by > 10 %%: %s" % (
+            sean, base, subset, len(ch[0]), st.mean(ch[0]), st.mean(ch[1]), st.mean(ch[2]), worse or "none"))
 print()
+print("| twin | " + " | ".join(methods) + " | reinits (" + " / ".join(methods) + ") |")
+print("|---" * (len(methods) + 2) + "|")
 for s in seqs:
-    cells=[]
-    for meth in ('esvo','ts-the-sean','esvo2','aa-the-sean'):
-        x=d[(s,meth)]
-        cells.append('%.1f±%.1f / %.1f / %.1f'%(m(x,0),sd(x,0),m(x,1),m(x,2)))
-    print('| %s | %s | %d |'%(s,' | '.join(cells),re_[s]), len(d[(s,'esvo')]))
+    cells = ["%.1f±%.1f / %.1f / %.1f" % (mean(d[(s, m)], 0), std(d[(s, m)], 0), mean(d[(s, m)], 1), mean(d[(s, m)], 2))
+             for m in methods]
+    print("| %s | %s | %s |" % (s, " | ".join(cells), " / ".join(str(reinits[(s, m)]) for m in methods)))
