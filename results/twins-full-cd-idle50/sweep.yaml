@@ -1,7 +1,7 @@
 name: twins-cd-idle50
 binary: /work/lead2/build/apps/the_sean_bench
 out: /work/main/results/twins-full-cd-idle50
-seeds: 1
+seeds: 3
 threads: 1
 sets:
   trigger.sean.max_idle_ticks_map: 50

@@ -1,7 +1,7 @@
 name: twins-cd
 binary: /work/lead2/build/apps/the_sean_bench
 out: /work/main/results/twins-full-cd
-seeds: 1
+seeds: 3
 threads: 1
 sequences:
 - name: dsec_zurich_city_04c

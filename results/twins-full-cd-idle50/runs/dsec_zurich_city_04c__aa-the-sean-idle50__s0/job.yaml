@@ -25,4 +25,4 @@ command:
 - --quiet
 - --set
 - trigger.sean.max_idle_ticks_map=50
-index: 2
+index: 4

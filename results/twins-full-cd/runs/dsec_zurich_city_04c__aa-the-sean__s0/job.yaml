@@ -23,4 +23,4 @@ command:
 - --threads
 - '1'
 - --quiet
-index: 3
+index: 7

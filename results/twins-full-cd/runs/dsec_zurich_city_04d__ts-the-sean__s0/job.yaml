@@ -23,4 +23,4 @@ command:
 - --threads
 - '1'
 - --quiet
-index: 8
+index: 22

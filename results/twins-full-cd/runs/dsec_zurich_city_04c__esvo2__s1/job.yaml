@@ -1,0 +1,26 @@
+id: dsec_zurich_city_04c__esvo2__s1
+sequence: dsec_zurich_city_04c
+variant: esvo2
+method: esvo2
+sean: null
+seed: 1
+params: {}
+threads: 1
+dataset: dsec
+paper_name: city04c
+sequence_path: /work/tw/full/dsec_zurich_city_04c
+gt: /work/tw/full/dsec_zurich_city_04c/groundtruth.txt
+command:
+- /work/lead2/build/apps/the_sean_bench
+- run
+- /work/tw/full/dsec_zurich_city_04c
+- --method
+- esvo2
+- --out
+- /work/main/results/twins-full-cd/runs/dsec_zurich_city_04c__esvo2__s1
+- --seed
+- '1'
+- --threads
+- '1'
+- --quiet
+index: 2

@@ -1,0 +1,26 @@
+id: dsec_zurich_city_04d__esvo__s1
+sequence: dsec_zurich_city_04d
+variant: esvo
+method: esvo
+sean: null
+seed: 1
+params: {}
+threads: 1
+dataset: dsec
+paper_name: city04d
+sequence_path: /work/tw/full/dsec_zurich_city_04d
+gt: /work/tw/full/dsec_zurich_city_04d/groundtruth.txt
+command:
+- /work/lead2/build/apps/the_sean_bench
+- run
+- /work/tw/full/dsec_zurich_city_04d
+- --method
+- esvo
+- --out
+- /work/main/results/twins-full-cd/runs/dsec_zurich_city_04d__esvo__s1
+- --seed
+- '1'
+- --threads
+- '1'
+- --quiet
+index: 17
