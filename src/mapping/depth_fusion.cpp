@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <utility>
 
+#include "cpu_features.hpp"
 #include "dynamic_batches.hpp"
 #include "the_sean/util/error.hpp"
 #include "the_sean/util/thread_pool.hpp"
@@ -303,12 +304,7 @@ __attribute__((target("avx"))) uint32_t* CompatibleAvx(const RegPoints& q, uint3
     out[0] = j + 3;
     out += m >> 3;
   }
-  for (; j < j1; ++j) {
-    const double diff = std::abs(rho_c - rho[j]);
-    *out = j;
-    out += (diff < ts) | (diff < two_sigma[j]);
-  }
-  return out;
+  return CompatibleSse2(q, j, j1, rho_c, ts, out);  // the last < 4 candidates, same test and order
 }
 
 /// Fusion chains of the sorted close sets, eight at a time in two AVX registers of four lanes
@@ -377,11 +373,6 @@ __attribute__((target("avx"))) std::size_t FuseChainsAvx(const RegPoints& q, con
   return g;
 }
 
-bool RegCpuHasAvx() {
-  static const bool has = __builtin_cpu_supports("avx");
-  return has;
-}
-
 }  // namespace
 
 void RegularizeMap(const RegularizationParams& params, const RectifiedCamera& cam, ThreadPool* pool,
@@ -424,7 +415,7 @@ void RegularizeMap(const RegularizationParams& params, const RectifiedCamera& ca
   auto row_count = [&](int r, int c) {
     return integral[static_cast<std::size_t>(r + 1) * (W + 1) + c] - integral[static_cast<std::size_t>(r) * (W + 1) + c];
   };
-  const bool avx = RegCpuHasAvx();
+  const bool avx = mapping_detail::CpuHasAvx();
   // Per point: its close set (indices of the window's points compatible with it, in window
   // raster order) or none (invalid, too few neighbours, or at most min_close close points:
   // rho_new = -1 or unchanged without running the fusion). The fusion of a close set is one long
