@@ -150,14 +150,31 @@ struct TileState {
   float min_lod = 1e30f;
 };
 
+// Arrays of a tile's state block (floats, T^2 each).
+enum : int { kSX = 0, kSY, kSFp, kSLeak, kSCp, kSCm, kSLprev, kSRef, kStateArrays };
+
 struct Cam {
   SimCamera cam;
   TileGrid grid;
   int width = 0, height = 0;
   template <typename T>
   using Table = std::vector<T, HugePageAllocator<T>>;
-  Table<float> lprev, ref, cp, cm, leak, xf, yf, fp;  // per pixel (rays copied for huge pages)
+  // Per-pixel state in tile-major order: tile t owns the block of kStateArrays * T^2 floats at
+  // t * kStateArrays * T^2 (T = tile side; array a of pixel (x, y) at a * T^2 + (y - y0) * T + (x - x0)),
+  // so a tile render reads one contiguous 8 KB block (for T = 16) instead of T rows of each of
+  // eight row-major images; partial tiles at the right / bottom border leave their block padded.
+  // tlast is tile-major too (T^2 per tile). Values are unaffected (pixel indices in event keys and
+  // noise hashes stay row-major, y * width + x).
+  Table<float> state;
   Table<int64_t> tlast;
+  int tile_side = 0;
+  std::size_t tile_px2 = 0;  // T^2
+  std::size_t StateIndex(int x, int y) const {  // tile-major position of pixel (x, y) within an array
+    const int T = tile_side;
+    return static_cast<std::size_t>((y / T) * grid.nx + x / T) * tile_px2 + static_cast<std::size_t>((y % T) * T + x % T);
+  }
+  float* Block(int t) { return state.data() + static_cast<std::size_t>(t) * kStateArrays * tile_px2; }
+  const float* Block(int t) const { return state.data() + static_cast<std::size_t>(t) * kStateArrays * tile_px2; }
   std::vector<TileState> tiles;
   std::vector<CameraPlane<float>> planes;
   std::vector<RenderPlane> rplanes;  // parallel to planes
@@ -249,23 +266,27 @@ EventSimulator::EventSimulator(Scene scene, const std::vector<Texture>* textures
     TSB_ENSURE(np < (1u << (kPixBits - 1)), ConfigError, "sensor of {} pixels exceeds the simulator's limit of {}", np,
                1u << (kPixBits - 1));
     c.grid = TileGrid::Build(c.cam.rays, render.tile_px);
-    c.lprev.assign(np, 0.0f);
-    c.ref.assign(np, 0.0f);
-    c.cp.resize(np);
-    c.cm.resize(np);
-    c.leak.resize(np);
-    c.tlast.assign(np, std::numeric_limits<int64_t>::min() / 2);
-    c.xf.assign(c.cam.rays.xf.begin(), c.cam.rays.xf.end());
-    c.yf.assign(c.cam.rays.yf.begin(), c.cam.rays.yf.end());
-    c.fp.assign(c.cam.rays.fp.begin(), c.cam.rays.fp.end());
-    for (std::size_t i = 0; i < np; ++i) {
-      const uint64_t cam_key = ci;
-      const double cp = s.contrast_pos + s.contrast_sigma * Normal01(HashKeys(noise_seed, i, kKeyCp, cam_key));
-      const double cm = s.contrast_neg + s.contrast_sigma * Normal01(HashKeys(noise_seed, i, kKeyCm, cam_key));
-      c.cp[i] = static_cast<float>(std::max(s.contrast_min, cp));
-      c.cm[i] = static_cast<float>(std::max(s.contrast_min, cm));
-      const double jitter = std::max(0.0, 1.0 + s.leak_jitter * Normal01(HashKeys(noise_seed, i, kKeyLeak, cam_key)));
-      c.leak[i] = static_cast<float>(s.leak_hz * jitter * c.cp[i]);
+    c.tile_side = render.tile_px;
+    c.tile_px2 = static_cast<std::size_t>(render.tile_px) * render.tile_px;
+    c.state.assign(c.grid.size() * kStateArrays * c.tile_px2, 0.0f);
+    c.tlast.assign(c.grid.size() * c.tile_px2, std::numeric_limits<int64_t>::min() / 2);
+    for (int y = 0; y < c.height; ++y) {
+      for (int x = 0; x < c.width; ++x) {
+        const std::size_t i = static_cast<std::size_t>(y) * c.width + x;
+        const std::size_t si = c.StateIndex(x, y);
+        float* b = c.state.data() + (si / c.tile_px2) * kStateArrays * c.tile_px2 + si % c.tile_px2;
+        auto at = [&](int a) -> float& { return b[static_cast<std::size_t>(a) * c.tile_px2]; };
+        at(kSX) = c.cam.rays.xf[i];
+        at(kSY) = c.cam.rays.yf[i];
+        at(kSFp) = c.cam.rays.fp[i];
+        const uint64_t cam_key = ci;
+        const double cp = s.contrast_pos + s.contrast_sigma * Normal01(HashKeys(noise_seed, i, kKeyCp, cam_key));
+        const double cm = s.contrast_neg + s.contrast_sigma * Normal01(HashKeys(noise_seed, i, kKeyCm, cam_key));
+        at(kSCp) = static_cast<float>(std::max(s.contrast_min, cp));
+        at(kSCm) = static_cast<float>(std::max(s.contrast_min, cm));
+        const double jitter = std::max(0.0, 1.0 + s.leak_jitter * Normal01(HashKeys(noise_seed, i, kKeyLeak, cam_key)));
+        at(kSLeak) = static_cast<float>(s.leak_hz * jitter * at(kSCp));
+      }
     }
     // Hot pixels: distinct pixels chosen by hash.
     for (int k = 0, tries = 0; k < s.hot_pixels && tries < 100 * (s.hot_pixels + 1); ++tries) {
@@ -403,18 +424,11 @@ void EventSimulator::Impl::MakeRenderPlanes(Cam* c) const {
 
 void EventSimulator::Impl::PrefetchTile(int ci, int t) const {
   const Cam& c = cams[static_cast<std::size_t>(ci)];
-  const int xb = c.grid.x_begin(t), xe = c.grid.x_end(t), yb = c.grid.y_begin(t), ye = c.grid.y_end(t);
-  const float* f[8] = {c.xf.data(), c.yf.data(), c.fp.data(), c.leak.data(), c.lprev.data(), c.ref.data(), c.cp.data(), c.cm.data()};
-  for (int y = yb; y < ye; ++y) {
-    const std::size_t i0 = static_cast<std::size_t>(y) * c.width + xb, i1 = static_cast<std::size_t>(y) * c.width + xe - 1;
-    for (const float* a : f) {
-      for (const char* p = reinterpret_cast<const char*>(a + i0); p <= reinterpret_cast<const char*>(a + i1); p += 64) __builtin_prefetch(p, 0, 2);
-      __builtin_prefetch(a + i1, 0, 2);
-    }
-    const int64_t* tl = c.tlast.data();
-    for (const char* p = reinterpret_cast<const char*>(tl + i0); p <= reinterpret_cast<const char*>(tl + i1); p += 64) __builtin_prefetch(p, 0, 2);
-    __builtin_prefetch(tl + i1, 0, 2);
-  }
+  const char* b = reinterpret_cast<const char*>(c.Block(t));
+  const std::size_t bytes = kStateArrays * c.tile_px2 * sizeof(float);
+  for (std::size_t o = 0; o < bytes; o += 64) __builtin_prefetch(b + o, 0, 2);
+  const char* tl = reinterpret_cast<const char*>(c.tlast.data() + static_cast<std::size_t>(t) * c.tile_px2);
+  for (std::size_t o = 0; o < c.tile_px2 * sizeof(int64_t); o += 64) __builtin_prefetch(tl + o, 0, 2);
 }
 
 void EventSimulator::Impl::RenderTile(int ci, int t, int64_t t_new, bool emit) {
@@ -438,15 +452,18 @@ void EventSimulator::Impl::RenderTile(int ci, int t, int64_t t_new, bool emit) {
   const RenderPlane* rp = c.rplanes.data();
   const int ncand = static_cast<int>(cand.size());
   const int32_t* cd = cand.data();
-  const float* rxs = c.xf.data();
-  const float* rys = c.yf.data();
-  const float* fps = c.fp.data();
-  const float* leak = c.leak.data();
-  const float* cps = c.cp.data();
-  const float* cms = c.cm.data();
-  float* lprev = c.lprev.data();
-  float* refs = c.ref.data();
-  int64_t* tlast = c.tlast.data();
+  // Tile-major state: local index (y - yb) * T + (x - xb) within each array of the tile's block.
+  const std::size_t T = static_cast<std::size_t>(c.tile_side), T2 = c.tile_px2;
+  float* blk = c.Block(t);
+  const float* rxs = blk + kSX * T2;
+  const float* rys = blk + kSY * T2;
+  const float* fps = blk + kSFp * T2;
+  const float* leak = blk + kSLeak * T2;
+  const float* cps = blk + kSCp * T2;
+  const float* cms = blk + kSCm * T2;
+  float* lprev = blk + kSLprev * T2;
+  float* refs = blk + kSRef * T2;
+  int64_t* tlast = c.tlast.data() + static_cast<std::size_t>(t) * T2;
   const int xb = c.grid.x_begin(t), xe = c.grid.x_end(t), yb = c.grid.y_begin(t), ye = c.grid.y_end(t);
   const int tw = xe - xb;
   thread_local std::vector<float> lbuf;
@@ -472,7 +489,7 @@ void EventSimulator::Impl::RenderTile(int ci, int t, int64_t t_new, bool emit) {
   std::size_t ng = 0;
   for (int y = yb; y < ye; ++y) {
     float* lrow = lbuf.data() + static_cast<std::size_t>(y - yb) * tw - xb;
-    const std::size_t row = static_cast<std::size_t>(y) * c.width;
+    const std::size_t row = static_cast<std::size_t>(y - yb) * T - static_cast<std::size_t>(xb);  // + x: local index
     for (int x = xb; x < xe; x += 4) {
       Group& g = groups[ng++];
       const int nl = std::min(4, xe - x);
@@ -588,7 +605,7 @@ void EventSimulator::Impl::RenderTile(int ci, int t, int64_t t_new, bool emit) {
   aliased += alias4[0] + alias4[1] + alias4[2] + alias4[3];
   const float invz = zmin < 1e29f ? 1.0f / zmin : 0.0f;
   // Pass 2: threshold crossings (ESIM) against the previous render.
-  auto crossings = [&](std::size_t i, float ln, float lp) {
+  auto crossings = [&](std::size_t i, std::size_t pix, float ln, float lp) {
     float ref = refs[i];
     const float cp = cps[i], cm = cms[i];
     if (!(ln >= ref + cp || ln <= ref - cm)) return;
@@ -596,7 +613,7 @@ void EventSimulator::Impl::RenderTile(int ci, int t, int64_t t_new, bool emit) {
     const float inv = dl != 0.0f ? 1.0f / dl : 0.0f;
     const bool on = ln >= ref + cp;
     const float step = on ? cp : -cm;
-    const uint64_t pix_key = (static_cast<uint64_t>(i) << 1) | (on ? 1u : 0u);
+    const uint64_t pix_key = (static_cast<uint64_t>(pix) << 1) | (on ? 1u : 0u);
     int64_t tl = tlast[i];
     for (;;) {
       const float cross = ref + step;
@@ -619,14 +636,15 @@ void EventSimulator::Impl::RenderTile(int ci, int t, int64_t t_new, bool emit) {
   };
   for (int y = yb; y < ye; ++y) {
     const float* lrow = lbuf.data() + static_cast<std::size_t>(y - yb) * tw - xb;
-    const std::size_t row = static_cast<std::size_t>(y) * c.width;
+    const std::size_t row = static_cast<std::size_t>(y - yb) * T - static_cast<std::size_t>(xb);  // + x: local index
+    const std::size_t prow = static_cast<std::size_t>(y) * c.width;                               // + x: pixel index
     if (!emit) {
       for (int x = xb; x < xe; ++x) {
         const std::size_t i = row + x;
         const float ln = lrow[x];
         lprev[i] = ln;
         if (random_ref) {
-          const double u = ToUnit(HashKeys(seed, i, kKeyRef, static_cast<uint64_t>(ci)));
+          const double u = ToUnit(HashKeys(seed, prow + x, kKeyRef, static_cast<uint64_t>(ci)));
           refs[i] = static_cast<float>(ln - cps[i] + (cps[i] + cms[i]) * u);  // no pending crossing: L - C+ < ref < L + C-
         } else {
           refs[i] = ln;
@@ -647,14 +665,14 @@ void EventSimulator::Impl::RenderTile(int ci, int t, int64_t t_new, bool emit) {
       const v4i fire = (ln >= ref + cp) | (ln <= ref - cm);
       if (!(fire[0] | fire[1] | fire[2] | fire[3])) continue;
       for (int j = 0; j < 4; ++j) {
-        if (fire[j]) crossings(i + j, ln[j], lp[j]);
+        if (fire[j]) crossings(i + j, prow + x + j, ln[j], lp[j]);
       }
     }
     for (; x < xe; ++x) {
       const std::size_t i = row + x;
       const float ln = lrow[x], lp = lprev[i];
       lprev[i] = ln;
-      crossings(i, ln, lp);
+      crossings(i, prow + x, ln, lp);
     }
   }
   ts.invz = invz;
