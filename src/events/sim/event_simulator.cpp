@@ -176,6 +176,8 @@ struct Cam {
   float* Block(int t) { return state.data() + static_cast<std::size_t>(t) * kStateArrays * tile_px2; }
   const float* Block(int t) const { return state.data() + static_cast<std::size_t>(t) * kStateArrays * tile_px2; }
   std::vector<TileState> tiles;
+  // Per-tile copies for Flows' four-tile path (index = tile).
+  std::vector<float> soa_invz, soa_fcx, soa_fcy, soa_f, soa_mag, soa_cx[4], soa_cy[4];
   std::vector<CameraPlane<float>> planes;
   std::vector<RenderPlane> rplanes;  // parallel to planes
   std::vector<int> hot_pix;
@@ -322,6 +324,19 @@ EventSimulator::EventSimulator(Scene scene, const std::vector<Texture>* textures
       const int tx = t % c.grid.nx, ty = t / c.grid.nx;
       ts.border = tx == 0 || ty == 0 || tx == c.grid.nx - 1 || ty == c.grid.ny - 1;
     }
+    const std::size_t ntile = c.tiles.size();
+    for (auto* v : {&c.soa_invz, &c.soa_fcx, &c.soa_fcy, &c.soa_f, &c.soa_mag}) v->assign(ntile, 0.0f);
+    for (int k = 0; k < 4; ++k) {
+      c.soa_cx[k].resize(ntile);
+      c.soa_cy[k].resize(ntile);
+    }
+    for (std::size_t t = 0; t < ntile; ++t) {
+      c.soa_mag[t] = c.tiles[t].mag;
+      for (int k = 0; k < 4; ++k) {
+        c.soa_cx[k][t] = c.tiles[t].cx[k];
+        c.soa_cy[k][t] = c.tiles[t].cy[k];
+      }
+    }
     m.tile_offset.push_back(offset);
     offset += static_cast<int>(c.grid.size());
     m.cams.push_back(std::move(c));
@@ -340,52 +355,120 @@ const SimStats& EventSimulator::stats() const { return impl_->stats; }
 // enter a tile from a neighbour before the tile is rendered again: the neighbour's inverse depth
 // counts when its flow points into the tile; beyond the image border, unseen geometry at the
 // scene's nearest depth counts when the flow there points inwards.
+namespace {
+// Image flow of a static point at (x, y) with inverse depth iz for the twist (v, w), for float or
+// four lanes (the same expression, so every lane computes exactly what the scalar code computes).
+template <typename V>
+inline void FlowOf(V x, V y, V iz, const float* vw, V* fx, V* fy) {
+  const float vx = vw[0], vy = vw[1], vz = vw[2], wx = vw[3], wy = vw[4], wz = vw[5];
+  *fx = (-vx + x * vz) * iz + x * y * wx - (1.0f + x * x) * wy + y * wz;
+  *fy = (-vy + y * vz) * iz + (1.0f + y * y) * wx - x * y * wy - x * wz;
+}
+inline v4f Sqrt4(v4f x) { return __builtin_ia32_sqrtps(x); }
+inline v4f Load4(const float* p) {
+  v4f v;
+  std::memcpy(&v, p, 16);
+  return v;
+}
+}  // namespace
+
 float EventSimulator::Impl::Flows(Cam& c, bool next_slot) const {
-  const float vx = static_cast<float>(c.v.x()), vy = static_cast<float>(c.v.y()), vz = static_cast<float>(c.v.z());
-  const float wx = static_cast<float>(c.w.x()), wy = static_cast<float>(c.w.y()), wz = static_cast<float>(c.w.z());
-  auto flow = [&](float x, float y, float iz, float* fx, float* fy) {
-    *fx = (-vx + x * vz) * iz + x * y * wx - (1.0f + x * x) * wy + y * wz;
-    *fy = (-vy + y * vz) * iz + (1.0f + y * y) * wx - x * y * wy - x * wz;
-  };
+  const float vw[6] = {static_cast<float>(c.v.x()), static_cast<float>(c.v.y()), static_cast<float>(c.v.z()),
+                       static_cast<float>(c.w.x()), static_cast<float>(c.w.y()), static_cast<float>(c.w.z())};
+  auto flow = [&](float x, float y, float iz, float* fx, float* fy) { FlowOf<float>(x, y, iz, vw, fx, fy); };
   const int nx = c.grid.nx, ny = c.grid.ny;
-  for (auto& ts : c.tiles) flow(ts.mx, ts.my, ts.invz, &ts.fcx, &ts.fcy);
+  const std::size_t nt = c.tiles.size();
+  // Structure-of-arrays copies for the four-tile path: inverse depth and centre flow per tile.
+  float* siz = c.soa_invz.data();
+  float* sfx = c.soa_fcx.data();
+  float* sfy = c.soa_fcy.data();
+  for (std::size_t t = 0; t < nt; ++t) {
+    TileState& ts = c.tiles[t];
+    flow(ts.mx, ts.my, ts.invz, &ts.fcx, &ts.fcy);
+    siz[t] = ts.invz;
+    sfx[t] = ts.fcx;
+    sfy[t] = ts.fcy;
+  }
   const float iz_near = static_cast<float>(1.0 / z_near);
-  float fmax = 0.0f;
-  for (int ty = 0; ty < ny; ++ty) {
-    for (int tx = 0; tx < nx; ++tx) {
-      TileState& ts = c.tiles[static_cast<std::size_t>(ty * nx + tx)];
-      float iz = ts.invz;
-      for (int dy = -1; dy <= 1; ++dy) {
-        for (int dx = -1; dx <= 1; ++dx) {
-          if (dx == 0 && dy == 0) continue;
-          const int x = tx + dx, y = ty + dy;
-          float fx, fy, niz;
-          if (x < 0 || y < 0 || x >= nx || y >= ny) {
-            niz = iz_near;
-            flow(ts.mx, ts.my, niz, &fx, &fy);
-          } else {
-            const TileState& nb = c.tiles[static_cast<std::size_t>(y * nx + x)];
-            niz = nb.invz;
-            fx = nb.fcx;
-            fy = nb.fcy;
-          }
-          // Moves towards this tile (direction -dx, -dy), within a 5 degree tolerance.
-          const float dot = -(fx * dx + fy * dy);
-          if (niz > iz && dot > -0.09f * std::sqrt((fx * fx + fy * fy) * (dx * dx + dy * dy))) iz = niz;
+  float* fout = c.soa_f.data();
+  // One tile, any position (the reference; border tiles).
+  auto one = [&](int tx, int ty) {
+    TileState& ts = c.tiles[static_cast<std::size_t>(ty * nx + tx)];
+    float iz = ts.invz;
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        if (dx == 0 && dy == 0) continue;
+        const int x = tx + dx, y = ty + dy;
+        float fx, fy, niz;
+        if (x < 0 || y < 0 || x >= nx || y >= ny) {
+          niz = iz_near;
+          flow(ts.mx, ts.my, niz, &fx, &fy);
+        } else {
+          const TileState& nb = c.tiles[static_cast<std::size_t>(y * nx + x)];
+          niz = nb.invz;
+          fx = nb.fcx;
+          fy = nb.fcy;
         }
+        // Moves towards this tile (direction -dx, -dy), within a 5 degree tolerance.
+        const float dot = -(fx * dx + fy * dy);
+        if (niz > iz && dot > -0.09f * std::sqrt((fx * fx + fy * fy) * (dx * dx + dy * dy))) iz = niz;
       }
-      float best = 0.0f;
-      for (int k = 0; k < 4; ++k) {
-        const float x = ts.cx[k], y = ts.cy[k];
-        float fx, fy, rx, ry;
-        flow(x, y, iz, &fx, &fy);
-        flow(x, y, 0.0f, &rx, &ry);
-        best = std::max(best, std::max(fx * fx + fy * fy, rx * rx + ry * ry));
-      }
-      const float f = 1.05f * ts.mag * std::sqrt(best);
-      (next_slot ? ts.fnext : ts.fnow) = f;
-      fmax = std::max(fmax, f);
     }
+    float best = 0.0f;
+    for (int k = 0; k < 4; ++k) {
+      const float x = ts.cx[k], y = ts.cy[k];
+      float fx, fy, rx, ry;
+      flow(x, y, iz, &fx, &fy);
+      flow(x, y, 0.0f, &rx, &ry);
+      best = std::max(best, std::max(fx * fx + fy * fy, rx * rx + ry * ry));
+    }
+    fout[static_cast<std::size_t>(ty * nx + tx)] = 1.05f * ts.mag * std::sqrt(best);
+  };
+  // Four interior tiles of a row at once (every neighbour inside the image), lane by lane the
+  // same operations in the same order as `one`.
+  auto four = [&](int tx, int ty) {
+    const std::size_t t = static_cast<std::size_t>(ty * nx + tx);
+    v4f iz = Load4(siz + t);
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        if (dx == 0 && dy == 0) continue;
+        const std::size_t nb = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(t) + dy * nx + dx);
+        const v4f niz = Load4(siz + nb), fx = Load4(sfx + nb), fy = Load4(sfy + nb);
+        const float fdx = static_cast<float>(dx), fdy = static_cast<float>(dy), fd2 = static_cast<float>(dx * dx + dy * dy);
+        const v4f dot = -(fx * fdx + fy * fdy);
+        const v4i ok = (niz > iz) & (dot > -0.09f * Sqrt4((fx * fx + fy * fy) * fd2));
+        iz = ok ? niz : iz;
+      }
+    }
+    const v4f zero = {0, 0, 0, 0};
+    v4f best = zero;
+    for (int k = 0; k < 4; ++k) {
+      const v4f x = Load4(c.soa_cx[k].data() + t), y = Load4(c.soa_cy[k].data() + t);
+      v4f fx, fy, rx, ry;
+      FlowOf<v4f>(x, y, iz, vw, &fx, &fy);
+      FlowOf<v4f>(x, y, zero, vw, &rx, &ry);
+      const v4f a = fx * fx + fy * fy, b = rx * rx + ry * ry;
+      const v4f mx = a < b ? b : a;  // std::max(a, b)
+      best = best < mx ? mx : best;
+    }
+    const v4f f = 1.05f * Load4(c.soa_mag.data() + t) * Sqrt4(best);
+    std::memcpy(fout + t, &f, 16);
+  };
+  for (int ty = 0; ty < ny; ++ty) {
+    if (ty == 0 || ty == ny - 1 || nx < 3) {
+      for (int tx = 0; tx < nx; ++tx) one(tx, ty);
+      continue;
+    }
+    one(0, ty);
+    int tx = 1;
+    for (; tx + 4 <= nx - 1; tx += 4) four(tx, ty);
+    for (; tx < nx; ++tx) one(tx, ty);
+  }
+  float fmax = 0.0f;
+  for (std::size_t t = 0; t < nt; ++t) {
+    const float f = fout[t];
+    (next_slot ? c.tiles[t].fnext : c.tiles[t].fnow) = f;
+    fmax = std::max(fmax, f);
   }
   return fmax;
 }
