@@ -9,15 +9,15 @@ trigger:
   policy: sean
   sean_scope: both
   sean:
-    # Settings the paper leaves open, chosen on tuning twins (/work/tw/sean_rpg_desk_10s,
-    # sean_rpg_box_10s = the first 10 s of the reported rpg_desk / rpg_box twins, sean_rpg_monitor_s7,
-    # sean_mvsec_indoor_flying2_4s; results/sean/README.md section 5). Deviations from the paper's state/learning rule: idle_input_ticks, idle_decay
-    # per_tick, off_counterfactual; epsilon_clock network_step is a reading of "0.001 over every
-    # training time-step" (the paper's 1 ms network time-step): exploration 0.8 -> 0.01 in 0.79 s.
-    # r_idle_map 2.0 / r_idle_track 0.6 (was 1.8 / 0.6): on the 4 tuning twins (rpg desk/box 10 s,
-    # rpg_monitor_s7, mvsec_indoor_flying2_4s; seeds 1, 2) TS-THE-SEAN vs esvo APE +7 %, TTR -17 %,
-    # MTR -25 %, AA-THE-SEAN vs esvo2 APE +22 %, TTR -11 %, MTR -36 %. r_idle_map 2.4 / 0.8 was
-    # better on the RPG twins but stops mapping on MVSEC (APE +290 % on mvsec_indoor_flying2_4s).
+    # Safety rule (deviation, not in the paper): force a map after 50 idle decision ticks (500 ms).
+    max_idle_ticks_map: 50
+    # Deviations from the paper's state/learning rule: idle_input_ticks, idle_decay per_tick,
+    # off_counterfactual; epsilon_clock network_step is a reading of "0.001 over every training
+    # time-step" (the paper's 1 ms network time-step): exploration 0.8 -> 0.01 in 0.79 s.
+    # History: results/sean/README.md section 5 (earlier constants, chosen on windows of reported twins).
+    # Final (2026-12-15, results/sean/tune3): max_idle_ticks_map 50 and r_idle_track 0.8, chosen on
+    # independent tuning twins (other scene seeds; MVSEC/DSEC trajectory segments outside every
+    # evaluation window): TS-THE-SEAN vs esvo APE -17.3 %, TTR -24.8 %, MTR -26.9 % (6 twins, 2 seeds).
     network:
       idle_input_ticks: 10
     learning:
@@ -25,5 +25,5 @@ trigger:
       off_counterfactual: true
     reward:
       r_idle_map: 2.0
-      r_idle_track: 0.6
+      r_idle_track: 0.8
       idle_decay: per_tick
