@@ -180,6 +180,7 @@ struct Cam {
   std::vector<float> soa_invz, soa_fcx, soa_fcy, soa_f, soa_mag, soa_cx[4], soa_cy[4];
   std::vector<CameraPlane<float>> planes;
   std::vector<RenderPlane> rplanes;  // parallel to planes
+  std::vector<float> plane_boxes;    // bx0, bx1, by0, by1 of each of planes (TileCandidates)
   std::vector<int> hot_pix;
   std::vector<double> hot_rate;
   Vec3 v = Vec3::Zero(), w = Vec3::Zero();  // twist at the step's target time
@@ -202,6 +203,7 @@ struct EventSimulator::Impl {
   ThreadPool pool;
   std::vector<Cam> cams;
   std::vector<PlaneLook> looks;
+  std::vector<double> spheres;  // PlaneSpheres(scene)
   SimStats stats;
   int64_t t0 = 0, t1 = 0, base = 0;
   std::vector<std::vector<uint64_t>> tile_out;  // per global tile
@@ -238,6 +240,7 @@ EventSimulator::EventSimulator(Scene scene, const std::vector<Texture>* textures
   m.texel_px = texel_px;
   m.z_near = z_near_m;
   m.seed = noise_seed;
+  m.spheres = PlaneSpheres(m.scene);
   // Per-plane appearance.
   for (const auto& p : m.scene.planes) {
     PlaneLook l;
@@ -475,6 +478,15 @@ float EventSimulator::Impl::Flows(Cam& c, bool next_slot) const {
 
 void EventSimulator::Impl::MakeRenderPlanes(Cam* c) const {
   c->rplanes.resize(c->planes.size());
+  c->plane_boxes.resize(4 * c->planes.size());
+  for (std::size_t k = 0; k < c->planes.size(); ++k) {
+    const CameraPlane<float>& p = c->planes[k];
+    float* b = c->plane_boxes.data() + 4 * k;
+    b[0] = p.bx0;
+    b[1] = p.bx1;
+    b[2] = p.by0;
+    b[3] = p.by1;
+  }
   for (std::size_t k = 0; k < c->planes.size(); ++k) {
     const CameraPlane<float>& p = c->planes[k];
     const PlaneLook& l = looks[static_cast<std::size_t>(p.plane)];
@@ -520,7 +532,7 @@ void EventSimulator::Impl::RenderTile(int ci, int t, int64_t t_new, bool emit) {
   std::vector<uint64_t>& out = tile_out[static_cast<std::size_t>(tile_offset[static_cast<std::size_t>(ci)] + t)];
   out.clear();
   thread_local std::vector<int32_t> cand;
-  TileCandidates(c.planes, c.grid, t, &cand);
+  TileCandidates(c.planes, c.plane_boxes.data(), c.grid, t, &cand);
   const int64_t tau = ts.tau;
   const int64_t span = t_new - tau;
   const double span_d = static_cast<double>(span);
@@ -876,7 +888,7 @@ void EventSimulator::Run(int64_t t0_ns, int64_t t1_ns, const Sink& sink, const P
       Cam& c = m.cams[ci];
       const RayTable& r = c.cam.rays;
       CameraPlanes<float>(m.scene, st.T_world_body * c.cam.T_left_cam, kZClip, r.x_min, r.x_max, r.y_min, r.y_max,
-                          &c.planes);
+                          &c.planes, &m.spheres);
       m.MakeRenderPlanes(&c);
     });
   };

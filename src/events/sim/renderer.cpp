@@ -91,9 +91,26 @@ TileGrid TileGrid::Build(const RayTable& rays, int tile) {
   return g;
 }
 
+namespace {
+inline Vec3 SphereCentre(const ScenePlane& sp) { return sp.origin + 0.5 * (sp.size_u * sp.axis_u + sp.size_v * sp.axis_v); }
+inline double SphereRadius(const ScenePlane& sp) { return 0.5 * std::hypot(sp.size_u, sp.size_v); }
+}  // namespace
+
+std::vector<double> PlaneSpheres(const Scene& scene) {
+  std::vector<double> s;
+  s.reserve(4 * scene.planes.size());
+  for (const auto& sp : scene.planes) {
+    const Vec3 c = SphereCentre(sp);
+    s.insert(s.end(), {c.x(), c.y(), c.z(), SphereRadius(sp)});
+  }
+  return s;
+}
+
 template <typename Real>
 void CameraPlanes(const Scene& scene, const SE3& T_world_cam, double z_clip, double bx0, double bx1, double by0,
-                  double by1, std::vector<CameraPlane<Real>>* out) {
+                  double by1, std::vector<CameraPlane<Real>>* out, const std::vector<double>* spheres) {
+  TSB_ENSURE(spheres == nullptr || spheres->size() == 4 * scene.planes.size(), ConfigError,
+             "plane spheres for {} planes, the scene has {}", spheres->size() / 4, scene.planes.size());
   out->clear();
   const Mat3 Rcw = T_world_cam.linear().transpose();
   const Vec3 c = T_world_cam.translation();
@@ -104,8 +121,16 @@ void CameraPlanes(const Scene& scene, const SE3& T_world_cam, double z_clip, dou
   for (std::size_t k = 0; k < scene.planes.size(); ++k) {
     const ScenePlane& sp = scene.planes[k];
     {
-      const Vec3 centre = sp.origin + 0.5 * (sp.size_u * sp.axis_u + sp.size_v * sp.axis_v) - c;
-      const double radius = 0.5 * std::hypot(sp.size_u, sp.size_v);
+      Vec3 centre;
+      double radius;
+      if (spheres != nullptr) {
+        const double* q = spheres->data() + 4 * k;
+        centre = Vec3(q[0], q[1], q[2]) - c;
+        radius = q[3];
+      } else {
+        centre = SphereCentre(sp) - c;
+        radius = SphereRadius(sp);
+      }
       const double along = centre.dot(view);
       const double across = (centre - along * view).norm();
       // Outside the cone (angle to the axis > max ray angle + the sphere's angular radius):
@@ -205,9 +230,9 @@ void CameraPlanes(const Scene& scene, const SE3& T_world_cam, double z_clip, dou
 }
 
 template void CameraPlanes<float>(const Scene&, const SE3&, double, double, double, double, double,
-                                  std::vector<CameraPlane<float>>*);
+                                  std::vector<CameraPlane<float>>*, const std::vector<double>*);
 template void CameraPlanes<double>(const Scene&, const SE3&, double, double, double, double, double,
-                                   std::vector<CameraPlane<double>>*);
+                                   std::vector<CameraPlane<double>>*, const std::vector<double>*);
 
 namespace {
 constexpr double kZClip = 1e-3;
@@ -307,6 +332,7 @@ SurveyResult SurveyScene(const Scene& scene, const std::vector<SimCamera>& camer
     double zmin = std::numeric_limits<double>::infinity(), zmax = 0;
   };
   std::vector<FrameOut> out(static_cast<std::size_t>(frames));
+  const std::vector<double> spheres = PlaneSpheres(scene);
   ForRange(pool, static_cast<std::size_t>(frames), [&](std::size_t f) {
     const int64_t t = std::min(t1_ns, t0_ns + static_cast<int64_t>(f) * dt_ns);
     const SplineState st = spline.Evaluate(t);
@@ -320,7 +346,7 @@ SurveyResult SurveyScene(const Scene& scene, const std::vector<SimCamera>& camer
       const SE3 T = st.T_world_body * cameras[c].T_left_cam;
       Vec3 v, w;
       CameraTwist(st, cameras[c].T_left_cam, &v, &w);
-      CameraPlanes<double>(scene, T, kZClip, rays.x_min, rays.x_max, rays.y_min, rays.y_max, &planes);
+      CameraPlanes<double>(scene, T, kZClip, rays.x_min, rays.x_max, rays.y_min, rays.y_max, &planes, &spheres);
       double nohit = 0, count = 0;
       const TileGrid& g = grids[c];
       for (int tile = 0; tile < static_cast<int>(g.size()); ++tile) {

@@ -133,11 +133,39 @@ void TileCandidates(const std::vector<CameraPlane<Real>>& planes, const TileGrid
   }
 }
 
+/// TileCandidates() with the planes' boxes also given as a compact array (bx0, bx1, by0, by1 of
+/// plane i at boxes[4 i .. 4 i + 3], as in `planes`): the same result, with the box test reading
+/// 16 bytes per plane instead of a whole CameraPlane.
+template <typename Real>
+void TileCandidates(const std::vector<CameraPlane<Real>>& planes, const Real* boxes, const TileGrid& grid, int t,
+                    std::vector<int32_t>* out) {
+  out->clear();
+  const double x0 = grid.bx0[t], x1 = grid.bx1[t], y0 = grid.by0[t], y1 = grid.by1[t];
+  const std::size_t n = planes.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Real* b = boxes + 4 * i;
+    if (b[1] < x0 || b[0] > x1 || b[3] < y0 || b[2] > y1) continue;
+    const auto& p = planes[i];
+    bool separated = false;
+    for (int k = 0; k < p.npoly && !separated; ++k) {
+      const double ex = p.ex[k], ey = p.ey[k], rx = p.rx[k], ry = p.ry[k];
+      const double cx = ey > 0 ? x0 : x1, cy = ex > 0 ? y1 : y0;
+      separated = ey * (cx - rx) - ex * (cy - ry) > p.margin[k];
+    }
+    if (!separated) out->push_back(static_cast<int32_t>(i));
+  }
+}
+
 /// Planes visible from T_world_cam (in front of z = z_clip, projection overlapping the given
 /// ray box), sorted by zmin (nearest first).
+/// `spheres` (optional, from PlaneSpheres(scene)) holds each plane's bounding sphere for the
+/// cull, precomputed: the same values as computed inside.
 template <typename Real>
 void CameraPlanes(const Scene& scene, const SE3& T_world_cam, double z_clip, double bx0, double bx1, double by0,
-                  double by1, std::vector<CameraPlane<Real>>* out);
+                  double by1, std::vector<CameraPlane<Real>>* out, const std::vector<double>* spheres = nullptr);
+
+/// Bounding sphere of every plane (centre x, y, z and radius at 4 k .. 4 k + 3) for CameraPlanes.
+std::vector<double> PlaneSpheres(const Scene& scene);
 
 /// Nearest hit of ray (rx, ry, 1) among `planes` (sorted by zmin). Returns the plane's position
 /// in `planes` or -1; *z = depth, (*u, *v) in-plane coordinates, *den = n . r.
