@@ -99,6 +99,71 @@ TEST(RenderDepth, GroundPlaneEndingJustBehindTheCameraIsHitEverywhereBelowTheHor
   }
 }
 
+TEST(TileCandidates, CompactBoxesAndPrecomputedSpheresGiveTheSameCulling) {
+  // The renderer's fast paths (bounding spheres precomputed, boxes read from a compact array and
+  // compared in float lanes) must select exactly the planes of the reference code, including
+  // tiles whose box edge lies exactly on, or one double step beside, a plane's float box edge.
+  const RayTable rays = RayTable::Pinhole(96, 64, 60.0, 60.0, 47.5, 31.5);
+  Rng rng(7);
+  Scene scene;
+  for (int k = 0; k < 60; ++k) {
+    const Vec3 o(rng.Uniform(-4.0, 4.0), rng.Uniform(-3.0, 3.0), rng.Uniform(0.5, 8.0));
+    const double a = rng.Uniform(0.0, 6.283185307179586);
+    const Vec3 u(std::cos(a), std::sin(a), rng.Uniform(-0.5, 0.5));
+    const Vec3 w = u.cross(Vec3(rng.Uniform(-1.0, 1.0), rng.Uniform(-1.0, 1.0), 1.0)).normalized();
+    scene.planes.push_back(MakeRect(o, u.normalized(), w, rng.Uniform(0.1, 3.0), rng.Uniform(0.1, 3.0), 0, "p"));
+  }
+  const std::vector<double> spheres = PlaneSpheres(scene);
+  TileGrid grid = TileGrid::Build(rays, 16);
+  int exact_edges = 0, tested = 0;
+  for (int f = 0; f < 20; ++f) {
+    const SE3 T = MakeSE3(Mat3(Eigen::AngleAxisd(0.05 * f, Vec3(0.2, 1.0, 0.1).normalized())),
+                          Vec3(0.1 * f - 1.0, 0.05 * f, -0.5));
+    std::vector<CameraPlane<float>> ref, fast;
+    CameraPlanes<float>(scene, T, 1e-3, rays.x_min, rays.x_max, rays.y_min, rays.y_max, &ref);
+    CameraPlanes<float>(scene, T, 1e-3, rays.x_min, rays.x_max, rays.y_min, rays.y_max, &fast, &spheres);
+    ASSERT_EQ(ref.size(), fast.size());
+    ASSERT_GT(ref.size(), 3u);
+    for (std::size_t i = 0; i < ref.size(); ++i) {
+      ASSERT_EQ(ref[i].plane, fast[i].plane);
+      ASSERT_EQ(ref[i].zmin, fast[i].zmin);
+    }
+    std::vector<float> boxes;
+    for (const auto& p : ref) boxes.insert(boxes.end(), {p.bx0, p.bx1, p.by0, p.by1});
+    // Move some tile boxes onto (or one double step beside) a plane's box edge.
+    TileGrid g = grid;
+    for (std::size_t t = 0; t < g.size(); ++t) {
+      const auto& p = ref[(t / 12) % ref.size()];
+      const double step = std::nextafter(1.0, 2.0) - 1.0;
+      const int side = static_cast<int>(t % 4), kind = static_cast<int>((t / 4) % 3);  // kind: on, beyond, inside
+      const double e = side == 0 ? p.bx1 : side == 1 ? p.bx0 : side == 2 ? p.by1 : p.by0;
+      const double d = (kind == 0 ? 0.0 : kind == 1 ? 1.0 : -1.0) * step * std::max(1.0, std::abs(e));
+      // The other axis covers the plane's box; this axis starts at the edge, beyond (d > 0) or inside it.
+      if (side < 2) {
+        g.by0[t] = p.by0 - 1.0;
+        g.by1[t] = p.by1 + 1.0;
+        g.bx0[t] = side == 0 ? e + d : e - d - 0.01;
+        g.bx1[t] = side == 0 ? e + d + 0.01 : e - d;
+      } else {
+        g.bx0[t] = p.bx0 - 1.0;
+        g.bx1[t] = p.bx1 + 1.0;
+        g.by0[t] = side == 2 ? e + d : e - d - 0.01;
+        g.by1[t] = side == 2 ? e + d + 0.01 : e - d;
+      }
+      ++exact_edges;
+    }
+    std::vector<int32_t> a, b;
+    for (int t = 0; t < static_cast<int>(g.size()); ++t) {
+      TileCandidates(ref, g, t, &a);
+      TileCandidates(ref, boxes.data(), g, t, &b);
+      ASSERT_EQ(a, b) << "frame " << f << " tile " << t;
+      tested += !a.empty();
+    }
+  }
+  EXPECT_GT(exact_edges, 100);
+  EXPECT_GT(tested, 100);
+}
+
 TEST(RayTable, RealCalibrationsReprojectToTheirPixels) {
   const StereoRig rigs[] = {
       LoadEsvoCalibration(testing::SharedData("calib/rpg/left.yaml"), testing::SharedData("calib/rpg/right.yaml")),

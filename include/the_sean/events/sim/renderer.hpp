@@ -10,6 +10,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
+#include <type_traits>
 #include <vector>
 
 #include "the_sean/events/sim/scene.hpp"
@@ -142,9 +144,7 @@ void TileCandidates(const std::vector<CameraPlane<Real>>& planes, const Real* bo
   out->clear();
   const double x0 = grid.bx0[t], x1 = grid.bx1[t], y0 = grid.by0[t], y1 = grid.by1[t];
   const std::size_t n = planes.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    const Real* b = boxes + 4 * i;
-    if (b[1] < x0 || b[0] > x1 || b[3] < y0 || b[2] > y1) continue;
+  auto sat = [&](std::size_t i) {
     const auto& p = planes[i];
     bool separated = false;
     for (int k = 0; k < p.npoly && !separated; ++k) {
@@ -153,6 +153,36 @@ void TileCandidates(const std::vector<CameraPlane<Real>>& planes, const Real* bo
       separated = ey * (cx - rx) - ex * (cy - ry) > p.margin[k];
     }
     if (!separated) out->push_back(static_cast<int32_t>(i));
+  };
+  std::size_t i = 0;
+  if constexpr (std::is_same<Real, float>::value) {
+    // Four lanes per plane: for a float b and a double x, b < x exactly when b < Up(x) (the
+    // smallest float >= x), and b > x exactly when b > Down(x) (the largest float <= x).
+    using v4f = float __attribute__((vector_size(16)));
+    using v4i = int32_t __attribute__((vector_size(16)));
+    auto up = [](double x) {
+      float f = static_cast<float>(x);
+      return static_cast<double>(f) < x ? std::nextafter(f, HUGE_VALF) : f;
+    };
+    auto down = [](double x) {
+      float f = static_cast<float>(x);
+      return static_cast<double>(f) > x ? std::nextafter(f, -HUGE_VALF) : f;
+    };
+    const float inf = HUGE_VALF;
+    const v4f hi = {down(x1), inf, down(y1), inf};   // bx0 > x1 or by0 > y1: outside
+    const v4f lo = {-inf, up(x0), -inf, up(y0)};     // bx1 < x0 or by1 < y0: outside
+    for (; i < n; ++i) {
+      v4f b;
+      std::memcpy(&b, boxes + 4 * i, 16);
+      const v4i outside = (b > hi) | (b < lo);
+      if (outside[0] | outside[1] | outside[2] | outside[3]) continue;
+      sat(i);
+    }
+  }
+  for (; i < n; ++i) {
+    const Real* b = boxes + 4 * i;
+    if (b[1] < x0 || b[0] > x1 || b[3] < y0 || b[2] > y1) continue;
+    sat(i);
   }
 }
 
