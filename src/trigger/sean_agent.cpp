@@ -103,6 +103,15 @@ SeanAgent::SeanAgent(const SeanNetworkOptions& network, const SeanLearnOptions& 
     target_->CopyFrom(*online_);  // clears the online network's changed-row list
   }
   online_->ResetGrad(&grad_);
+  decision_evals_.resize(static_cast<std::size_t>(std::min(std::max(learn_.train_every_ticks, 1), 64)));
+}
+
+const SeanEval* SeanAgent::DecisionEval(const SeanState* s) const {
+  const uint64_t v = online_->version();
+  for (const DecisionEvalSlot& slot : decision_evals_) {
+    if (slot.state.get() == s && slot.version == v) return &slot.eval;
+  }
+  return nullptr;
 }
 
 double SeanAgent::QZero() const {
@@ -140,6 +149,15 @@ SeanAgentDecision SeanAgent::Decide(std::shared_ptr<const SeanState> state, bool
   }
 
   online_->Evaluate(*state, &eval_, &trace_scratch_);
+  if (reuse_evals_ && !online_->options().learn_input_gain && !decision_evals_.empty()) {
+    // Training steps happen every train_every_ticks decisions, so the states of the decisions since
+    // the last one are in the replay buffer with a forward pass under the current parameters.
+    DecisionEvalSlot& slot = decision_evals_[decision_next_];
+    decision_next_ = (decision_next_ + 1) % decision_evals_.size();
+    slot.state = state;
+    slot.version = online_->version();
+    slot.eval = eval_;
+  }
   const SeanTrace& tr = online_->options().learn_input_gain ? trace_scratch_ : state->trace;
   last_forward_ops_ = SeanForwardOps(online_->options(), WorkloadOf(*state, tr));
 
@@ -174,8 +192,9 @@ void SeanAgent::Reward(double reward, bool executed_on, double reward_off) {
   pending_has_reward_ = true;
 }
 
-double SeanAgent::ForwardBatch(const std::vector<int>& indices, SeanGrad* grad) {
-  std::vector<int> sorted = indices;
+double SeanAgent::ForwardBatch(const std::vector<int>& indices, SeanGrad* grad, bool use_decision_evals) {
+  std::vector<int>& sorted = sorted_;
+  sorted.assign(indices.begin(), indices.end());
   std::sort(sorted.begin(), sorted.end());
   grad->Clear();
   const SeanNetworkOptions& no = online_->options();
@@ -202,15 +221,19 @@ double SeanAgent::ForwardBatch(const std::vector<int>& indices, SeanGrad* grad) 
       ops += SeanLiHeadOps(no, WorkloadOf(*t.s_next, gains ? trace_scratch_ : t.s_next->trace)) + 1.0;
     }
     const SeanTrace* tr = &t.s->trace;
+    const SeanEval* ev = &eval_;
     if (gains) {
       SeanTrace& store = batch_trace_store_[batch_traces_.size()];
       online_->Evaluate(*t.s, &eval_, &store, &tape_);
       tr = &store;
+    } else if (const SeanEval* cached = use_decision_evals ? DecisionEval(t.s.get()) : nullptr) {
+      ev = cached;  // the same Evaluate on the same trace and parameters
+      ++reused_evals_;
     } else {
       online_->Evaluate(t.s->trace, &eval_);
     }
     double dl = 0.0;
-    loss += weight * SeanLoss(learn_, eval_.q[t.action] - y, &dl);
+    loss += weight * SeanLoss(learn_, ev->q[t.action] - y, &dl);
     std::array<double, 2> dq{0.0, 0.0};
     dq[t.action] = dl;
     if (t.action == 1 && std::isfinite(t.reward_off)) {
@@ -218,12 +241,12 @@ double SeanAgent::ForwardBatch(const std::vector<int>& indices, SeanGrad* grad) 
       // next state does not depend on the action)
       const double y_off = y - learn_.reward_scale * (t.reward - t.reward_off);
       double dl_off = 0.0;
-      loss += weight * SeanLoss(learn_, eval_.q[0] - y_off, &dl_off);
+      loss += weight * SeanLoss(learn_, ev->q[0] - y_off, &dl_off);
       dq[0] = dl_off;
     }
     batch_dv_.resize(batch_dv_.size() + static_cast<std::size_t>(m));
     double* dv = batch_dv_.data() + batch_dv_.size() - m;
-    online_->BackwardHead(eval_, dq, weight, grad, dv);
+    online_->BackwardHead(*ev, dq, weight, grad, dv);
     if (gains) online_->BackwardGains(*t.s->counts, tape_, dv, grad);
     batch_traces_.push_back(tr);
     // One back-propagation without its own update (the update is counted once per step).
@@ -247,7 +270,7 @@ double SeanAgent::BatchLossAndGradient(const std::vector<int>& indices, SeanGrad
 double SeanAgent::TrainStep() {
   std::vector<int> idx;
   replay_.Sample(learn_.batch_size, &rng_, &idx);
-  const double loss = ForwardBatch(idx, &grad_);
+  const double loss = ForwardBatch(idx, &grad_, reuse_evals_);
   std::size_t union_rows = 0;
   online_->ApplyBatchUpdate(batch_traces_, batch_dv_, &grad_, learn_.learning_rate, learn_.grad_clip_norm,
                             &union_rows);

@@ -4,6 +4,11 @@
 #include <cmath>
 #include <limits>
 
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#define TSB_SEAN_AVX512 1
+#endif
+
 #include "the_sean/util/error.hpp"
 #include "the_sean/util/rng.hpp"
 
@@ -13,6 +18,93 @@ namespace {
 const SeanNetworkOptions& Checked(const SeanNetworkOptions& o) {
   CheckOptions(o, "sean.network");
   return o;
+}
+
+// Sparse row sums of the LI forward and of the batch gradient:
+//   y_j (+)= sum_k kappa_k X[idx_k][j]   (X row-major, rows of m doubles)
+// in the order of the Eigen loops they replace: groups of four rows
+// y += (kappa_0 x_0 + kappa_1 x_1) + (kappa_2 x_2 + kappa_3 x_3), then one row at a time. Every
+// element j is computed by the same multiplications and additions in the same order whatever the
+// vector width, so the AVX-512 kernel (8 lanes, y kept in registers over all rows) is bit-identical
+// to the SSE2 one; this file is compiled with -ffp-contract=off (no FMA contraction,
+// src/trigger/CMakeLists.txt). Test: SeanNetwork.ForwardEqualsTheGroupedScalarSum.
+void SparseRowSumEigen(double* y, const int32_t* idx, const double* kappa, std::size_t n, const double* x, int m) {
+  Eigen::Map<Eigen::VectorXd> v(y, m);
+  auto row = [x, m, idx](std::size_t k) {
+    return Eigen::Map<const Eigen::VectorXd>(x + static_cast<std::size_t>(idx[k]) * m, m);
+  };
+  std::size_t k = 0;
+  for (; k + 4 <= n; k += 4) {
+    v.noalias() += (kappa[k] * row(k) + kappa[k + 1] * row(k + 1)) + (kappa[k + 2] * row(k + 2) + kappa[k + 3] * row(k + 3));
+  }
+  for (; k < n; ++k) v.noalias() += kappa[k] * row(k);
+}
+
+#ifdef TSB_SEAN_AVX512
+bool CpuHasAvx512() {
+  static const bool has = __builtin_cpu_supports("avx512f");
+  return has;
+}
+
+// Columns [j0, j0 + 8 NB) of y over all rows.
+template <int NB>
+__attribute__((target("avx512f"))) void SparseRowSumBlock(double* y, const int32_t* idx, const double* kappa,
+                                                          std::size_t n, const double* x, int m, int j0) {
+  __m512d acc[NB];
+  for (int b = 0; b < NB; ++b) acc[b] = _mm512_loadu_pd(y + j0 + 8 * b);
+  std::size_t k = 0;
+  for (; k + 4 <= n; k += 4) {
+    const double* r0 = x + static_cast<std::size_t>(idx[k]) * m + j0;
+    const double* r1 = x + static_cast<std::size_t>(idx[k + 1]) * m + j0;
+    const double* r2 = x + static_cast<std::size_t>(idx[k + 2]) * m + j0;
+    const double* r3 = x + static_cast<std::size_t>(idx[k + 3]) * m + j0;
+    const __m512d k0 = _mm512_set1_pd(kappa[k]), k1 = _mm512_set1_pd(kappa[k + 1]);
+    const __m512d k2 = _mm512_set1_pd(kappa[k + 2]), k3 = _mm512_set1_pd(kappa[k + 3]);
+    for (int b = 0; b < NB; ++b) {
+      const __m512d t01 = _mm512_add_pd(_mm512_mul_pd(k0, _mm512_loadu_pd(r0 + 8 * b)),
+                                        _mm512_mul_pd(k1, _mm512_loadu_pd(r1 + 8 * b)));
+      const __m512d t23 = _mm512_add_pd(_mm512_mul_pd(k2, _mm512_loadu_pd(r2 + 8 * b)),
+                                        _mm512_mul_pd(k3, _mm512_loadu_pd(r3 + 8 * b)));
+      acc[b] = _mm512_add_pd(acc[b], _mm512_add_pd(t01, t23));
+    }
+  }
+  for (; k < n; ++k) {
+    const double* r = x + static_cast<std::size_t>(idx[k]) * m + j0;
+    const __m512d kk = _mm512_set1_pd(kappa[k]);
+    for (int b = 0; b < NB; ++b) acc[b] = _mm512_add_pd(acc[b], _mm512_mul_pd(kk, _mm512_loadu_pd(r + 8 * b)));
+  }
+  for (int b = 0; b < NB; ++b) _mm512_storeu_pd(y + j0 + 8 * b, acc[b]);
+}
+
+__attribute__((target("avx512f"))) void SparseRowSumAvx512(double* y, const int32_t* idx, const double* kappa,
+                                                           std::size_t n, const double* x, int m) {
+  int j = 0;
+  for (; j + 64 <= m; j += 64) SparseRowSumBlock<8>(y, idx, kappa, n, x, m, j);
+  for (; j + 8 <= m; j += 8) SparseRowSumBlock<1>(y, idx, kappa, n, x, m, j);
+  for (; j < m; ++j) {  // scalar tail, same order
+    double acc = y[j];
+    std::size_t k = 0;
+    for (; k + 4 <= n; k += 4) {
+      const double* r = x + j;
+      acc = acc + ((kappa[k] * r[static_cast<std::size_t>(idx[k]) * m] +
+                    kappa[k + 1] * r[static_cast<std::size_t>(idx[k + 1]) * m]) +
+                   (kappa[k + 2] * r[static_cast<std::size_t>(idx[k + 2]) * m] +
+                    kappa[k + 3] * r[static_cast<std::size_t>(idx[k + 3]) * m]));
+    }
+    for (; k < n; ++k) acc = acc + kappa[k] * x[static_cast<std::size_t>(idx[k]) * m + j];
+    y[j] = acc;
+  }
+}
+#endif
+
+void SparseRowSum(double* y, const int32_t* idx, const double* kappa, std::size_t n, const double* x, int m) {
+#ifdef TSB_SEAN_AVX512
+  if (CpuHasAvx512()) {
+    SparseRowSumAvx512(y, idx, kappa, n, x, m);
+    return;
+  }
+#endif
+  SparseRowSumEigen(y, idx, kappa, n, x, m);
 }
 }  // namespace
 
@@ -281,6 +373,19 @@ SeanState SeanNetwork::MakeState(std::shared_ptr<const SeanCounts> counts, doubl
   return s;
 }
 
+SeanState SeanNetwork::MakeState(std::shared_ptr<const SeanCounts> counts, double idle, const SeanTrace& encoded) const {
+  TSB_ASSERT(!options_.learn_input_gain);
+  SeanState s;
+  s.counts = std::move(counts);
+  s.idle = idle;
+  s.trace = encoded;
+  if (options_.idle_input_ticks > 0 && idle != 0.0) {  // as Encode
+    s.trace.row.push_back(n_inputs_);
+    s.trace.kappa.push_back(idle);
+  }
+  return s;
+}
+
 double SeanNetwork::Act(double x) const {
   return options_.activation == SeanActivation::kLogistic ? Logistic(x) : (x > 0.0 ? x : 0.0);
 }
@@ -292,17 +397,8 @@ double SeanNetwork::ActGrad(double x, double act) const {
 void SeanNetwork::Evaluate(const SeanTrace& trace, SeanEval* eval) const {
   Eigen::VectorXd& v = eval->v;
   v.setConstant(m_, options_.v_reset);
-  // V_j = V_r + sum_i kappa_i W_ij, four rows per pass over V (same order online and in replay).
-  // Eigen expressions: the build's -O2 does not auto-vectorize these loops.
-  const std::size_t n = trace.row.size();
-  std::size_t k = 0;
-  for (; k + 4 <= n; k += 4) {
-    v.noalias() += (trace.kappa[k] * RowMap(trace.row[k]) +
-                    trace.kappa[k + 1] * RowMap(trace.row[k + 1])) +
-                   (trace.kappa[k + 2] * RowMap(trace.row[k + 2]) +
-                    trace.kappa[k + 3] * RowMap(trace.row[k + 3]));
-  }
-  for (; k < n; ++k) v.noalias() += trace.kappa[k] * RowMap(trace.row[k]);
+  // V_j = V_r + sum_i kappa_i W_ij, four rows at a time (same order online and in replay).
+  SparseRowSum(v.data(), trace.row.data(), trace.kappa.data(), trace.row.size(), w_.data(), m_);
   const double* vp = v.data();
   eval->act.resize(2, m_);
   if (options_.head == SeanHead::kPaper) {
@@ -428,6 +524,7 @@ void SeanNetwork::ApplyGradient(const SeanGrad& grad, double lr) {
   head_w_ -= lr * grad.head_w;
   head_b_ -= lr * grad.head_b;
   for (std::size_t k = 0; k < grad.gain_rows.size(); ++k) gains_[grad.gain_rows[k]] -= lr * grad.gain[k];
+  ++version_;
 }
 
 double SeanNetwork::ApplyBatchUpdate(const std::vector<const SeanTrace*>& traces, const std::vector<double>& dv,
@@ -466,19 +563,12 @@ double SeanNetwork::ApplyBatchUpdate(const std::vector<const SeanTrace*>& traces
   batch_acc_.resize(nr * static_cast<std::size_t>(m_));
   double norm2 = grad->head_w.squaredNorm() + grad->head_b.squaredNorm();
   for (double g : grad->gain) norm2 += g * g;
-  auto dvb = [&](int32_t e) {
-    return Eigen::Map<const Eigen::VectorXd>(dv.data() + static_cast<std::size_t>(batch_sample_[e]) * m_, m_);
-  };
   for (std::size_t k = 0; k < nr; ++k) {
     Eigen::Map<Eigen::VectorXd> acc(batch_acc_.data() + k * m_, m_);
     acc.setZero();
-    int32_t e = batch_offset_[k];
-    const int32_t e1 = batch_offset_[k + 1];
-    for (; e + 4 <= e1; e += 4) {
-      acc.noalias() += (batch_kappa_[e] * dvb(e) + batch_kappa_[e + 1] * dvb(e + 1)) +
-                       (batch_kappa_[e + 2] * dvb(e + 2) + batch_kappa_[e + 3] * dvb(e + 3));
-    }
-    for (; e < e1; ++e) acc.noalias() += batch_kappa_[e] * dvb(e);
+    const int32_t e0 = batch_offset_[k];
+    SparseRowSum(acc.data(), batch_sample_.data() + e0, batch_kappa_.data() + e0,
+                 static_cast<std::size_t>(batch_offset_[k + 1] - e0), dv.data(), m_);
     norm2 += acc.squaredNorm();
   }
   const double norm = std::sqrt(norm2);
@@ -497,6 +587,7 @@ double SeanNetwork::ApplyBatchUpdate(const std::vector<const SeanTrace*>& traces
   head_w_ -= step * grad->head_w;
   head_b_ -= step * grad->head_b;
   for (std::size_t k = 0; k < grad->gain_rows.size(); ++k) gains_[grad->gain_rows[k]] -= step * grad->gain[k];
+  ++version_;
   return norm;
 }
 
@@ -515,6 +606,7 @@ void SeanNetwork::CopyFrom(SeanNetwork& src) {
   head_w_ = src.head_w_;
   head_b_ = src.head_b_;
   gains_ = src.gains_;
+  ++version_;
 }
 
 double LifBackward(const double* h, const double* s, const double* c, const double* dl_ds, int n,

@@ -29,6 +29,7 @@ SeanPolicy::SeanPolicy(const SeanOptions& options, SeanScope scope, const FixedR
     track_.agent = std::make_unique<SeanAgent>(options_.network, options_.learning, context.sensor_width,
                                                context.sensor_height, HashKeys(context.seed, kTrackStream));
   }
+  share_encoding_ = !options_.network.learn_input_gain;
   map_.max_idle_ticks = options_.max_idle_ticks_map;
   track_.max_idle_ticks = options_.max_idle_ticks_track;
 }
@@ -51,7 +52,17 @@ bool SeanPolicy::DecideAgent(Slot* slot, const std::shared_ptr<SeanCounts>& coun
                              AgentDecisionInfo* info) {
   SeanAgent& agent = *slot->agent;
   const bool force = slot->max_idle_ticks > 0 && slot->idle >= slot->max_idle_ticks;
-  const SeanAgentDecision a = agent.Decide(agent.MakeState(counts, IdleInput(slot->idle)), force);
+  std::shared_ptr<const SeanState> state;
+  if (share_encoding_) {
+    if (!encoded_) {
+      agent.network().Encode(*counts, 0.0, &encoded_trace_);
+      encoded_ = true;
+    }
+    state = agent.MakeState(counts, IdleInput(slot->idle), encoded_trace_);
+  } else {
+    state = agent.MakeState(counts, IdleInput(slot->idle));
+  }
+  const SeanAgentDecision a = agent.Decide(std::move(state), force);
   info->q_on = a.q_on;
   info->q_off = a.q_off;
   info->epsilon = a.epsilon;
@@ -98,6 +109,7 @@ TriggerDecision SeanPolicy::Decide(const TickInput& in) {
     counts->offset.assign(1, 0);
   }
 
+  encoded_ = false;  // new counts
   if (map_.agent) {
     d.map = DecideAgent(&map_, counts, in.tick_index, &d.map_agent);
     map_init_phase_ = !in.initialized;

@@ -517,5 +517,50 @@ TEST(SeanAgent, SameSeedSameDecisions) {
   EXPECT_NE(a, c);
 }
 
+// A training step reuses the forward passes its decisions computed since the previous step (same
+// states, same parameters). Everything must stay bit-identical to re-evaluating them: decisions,
+// Q values, losses and the final parameters. Small replay (10) and training every 5th decision as
+// the 640x480 defaults, so about half the batch is reused; counterfactual OFF targets on.
+TEST(SeanAgent, ReusedDecisionForwardPassesAreBitIdentical) {
+  SeanNetworkOptions no;
+  no.cell_px = 8;
+  no.idle_input_ticks = 10;
+  SeanLearnOptions lo;
+  lo.replay_capacity = 10;
+  lo.train_every_ticks = 5;
+  lo.off_counterfactual = true;
+  auto run = [&](bool reuse, std::vector<double>* out, int64_t* reused) {
+    SeanAgent agent(no, lo, 64, 48, 7);
+    agent.set_reuse_decision_evals(reuse);
+    ToyStates toy(3, 64, 48, 150, 40);
+    for (int k = 0; k < 80; ++k) {
+      bool h = false;
+      const auto d = agent.Decide(toy.Next(agent, &h));
+      agent.Reward(d.on == h ? 1.0 : -1.0, d.on, h ? -1.0 : 1.0);
+      out->insert(out->end(), {double(d.on), d.q_on, d.q_off, agent.last_loss()});
+    }
+    const SeanNetwork& n = agent.network();
+    for (int r = 0; r < n.num_rows(); ++r) {
+      for (int j = 0; j < n.hidden(); ++j) out->push_back(n.W(r, j));
+    }
+    for (int j = 0; j < n.hidden(); ++j) out->insert(out->end(), {n.head_w()(0, j), n.head_w()(1, j)});
+    *reused = agent.reused_evals();
+  };
+  std::vector<double> a, b;
+  int64_t reused_a = 0, reused_b = 0;
+  run(true, &a, &reused_a);
+  run(false, &b, &reused_b);
+  EXPECT_GT(reused_a, 50);
+  EXPECT_EQ(reused_b, 0);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (std::isnan(b[i])) {
+      EXPECT_TRUE(std::isnan(a[i])) << i;
+    } else {
+      ASSERT_EQ(a[i], b[i]) << i;  // bit-identical
+    }
+  }
+}
+
 }  // namespace
 }  // namespace the_sean

@@ -4,9 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 #include "sean_test_utils.hpp"
 #include "the_sean/trigger/sean_cost.hpp"
+#include "the_sean/util/rng.hpp"
 
 namespace the_sean {
 namespace {
@@ -504,6 +506,108 @@ TEST(SeanCost, CountsMatchTheirDefinition) {
   EXPECT_DOUBLE_EQ(SeanBackpropOps(o, w), 76800 + 1793 + 6 + 1024 + 76800 + 2 * (38400 + 256));
   // The paper's 69M: per-pixel 346x260, M = 128, dense forward + gradient + update.
   EXPECT_NEAR(SeanDenseBackpropOps(346 * 260, 128) / 1e6, 69.09, 0.01);
+}
+
+
+// The LI forward and the batch gradient rows are sums in a fixed order (groups of four rows,
+// (k0 x0 + k1 x1) + (k2 x2 + k3 x3), then single rows); the vector kernels (AVX-512 if the CPU
+// has it) must give exactly the scalar result of that order. hidden 139 = 2 x 64 + 8 + 3 lanes
+// covers the wide blocks, the 8-lane block and the scalar tail.
+double GroupedSum(double init, const std::vector<int32_t>& idx, const std::vector<double>& kappa,
+                  const std::function<double(int32_t)>& x) {
+  double acc = init;
+  std::size_t k = 0;
+  for (; k + 4 <= idx.size(); k += 4) {
+    const double a = kappa[k] * x(idx[k]) + kappa[k + 1] * x(idx[k + 1]);
+    const double b = kappa[k + 2] * x(idx[k + 2]) + kappa[k + 3] * x(idx[k + 3]);
+    acc = acc + (a + b);
+  }
+  for (; k < idx.size(); ++k) acc = acc + kappa[k] * x(idx[k]);
+  return acc;
+}
+
+TEST(SeanNetwork, ForwardAndBatchUpdateEqualTheGroupedScalarSums) {
+  SeanNetworkOptions o;
+  o.cell_px = 4;
+  o.hidden = 139;
+  o.v_reset = 0.25;
+  SeanNetwork net(o, 64, 48, 11);  // 16 x 12 = 192 input neurons
+  const int m = net.hidden();
+  Rng rng(5);
+  std::vector<SeanTrace> traces(3);
+  for (std::size_t b = 0; b < traces.size(); ++b) {
+    std::vector<int32_t> rows(static_cast<std::size_t>(net.num_rows()));
+    for (int r = 0; r < net.num_rows(); ++r) rows[r] = r;
+    const std::size_t n = 40 + 4 * b + b;  // 40, 45, 50 rows: with and without a remainder
+    for (std::size_t k = 0; k < n; ++k) {
+      std::swap(rows[k], rows[k + rng.UniformInt(rows.size() - k)]);
+      traces[b].row.push_back(rows[k]);
+      traces[b].kappa.push_back(rng.Uniform(0.0, 0.7));
+    }
+  }
+  const SeanNetwork& cnet = net;
+  for (const SeanTrace& t : traces) {
+    SeanEval e;
+    cnet.Evaluate(t, &e);
+    for (int j = 0; j < m; ++j) {
+      const double ref = GroupedSum(o.v_reset, t.row, t.kappa, [&](int32_t r) { return cnet.W(r, j); });
+      ASSERT_EQ(e.v[j], ref) << "j " << j;  // bit-identical
+    }
+  }
+  // Batch update: gradient row r = sum_b kappa_br dv_b in sample order, then W -= lr g (no clipping).
+  std::vector<double> dv(traces.size() * static_cast<std::size_t>(m));
+  for (double& x : dv) x = rng.Uniform(-1.0, 1.0);
+  std::vector<const SeanTrace*> ptrs;
+  for (const SeanTrace& t : traces) ptrs.push_back(&t);
+  const SeanNetwork before = cnet;
+  SeanGrad g;
+  cnet.ResetGrad(&g);
+  const double lr = 0.2;
+  net.ApplyBatchUpdate(ptrs, dv, &g, lr, 0.0);
+  for (int r = 0; r < cnet.num_rows(); ++r) {
+    std::vector<int32_t> samples;
+    std::vector<double> kappa;
+    for (std::size_t b = 0; b < traces.size(); ++b) {
+      for (std::size_t k = 0; k < traces[b].row.size(); ++k) {
+        if (traces[b].row[k] == r) {
+          samples.push_back(static_cast<int32_t>(b));
+          kappa.push_back(traces[b].kappa[k]);
+        }
+      }
+    }
+    for (int j = 0; j < m; ++j) {
+      const double grad = GroupedSum(0.0, samples, kappa, [&](int32_t b) { return dv[b * m + j]; });
+      const double ref = samples.empty() ? before.W(r, j) : before.W(r, j) - lr * grad;
+      ASSERT_EQ(cnet.W(r, j), ref) << "row " << r << " j " << j;
+    }
+  }
+}
+
+// SeanPolicy encodes a tick once for both agents (idle 0) and adds each agent's idle row: the
+// state must equal the agent's own Encode with its idle value (0 = no idle row).
+TEST(SeanNetwork, StateFromSharedEncodingEqualsOwnEncode) {
+  SeanNetworkOptions o;
+  o.cell_px = 4;
+  o.idle_input_ticks = 10;
+  SeanNetwork net(o, 48, 40, 3);
+  Rng rng(8);
+  EventArray ev;
+  const int64_t t_end = 20'000'000;
+  testing::AppendUniformEvents(&rng, 48, 40, t_end - 10'000'000, t_end, 900, &ev);
+  auto counts = std::make_shared<SeanCounts>(net.Count(ev, 0, ev.size(), t_end, 10));
+  SeanTrace shared;
+  net.Encode(*counts, 0.0, &shared);
+  ASSERT_GT(shared.row.size(), 10u);
+  for (double idle : {0.0, 0.3, 0.95}) {
+    const SeanState own = net.MakeState(counts, idle);
+    const SeanState from = net.MakeState(counts, idle, shared);
+    EXPECT_EQ(own.trace.row, from.trace.row) << idle;
+    EXPECT_EQ(own.trace.kappa, from.trace.kappa) << idle;  // bit-identical
+    EXPECT_EQ(own.trace.n_spikes, from.trace.n_spikes);
+    EXPECT_EQ(own.trace.n_cell_steps, from.trace.n_cell_steps);
+    EXPECT_EQ(from.idle, idle);
+    EXPECT_EQ(from.trace.row.size(), shared.row.size() + (idle != 0.0 ? 1u : 0u));
+  }
 }
 
 }  // namespace

@@ -121,13 +121,33 @@ class SeanAgent {
   /// Analytic OPs (sean_cost.hpp) of the last Decide's forward pass and training step.
   double last_forward_ops() const { return last_forward_ops_; }
   double last_train_ops() const { return last_train_ops_; }
+  /// Reuse, in a training step, the forward pass a decision computed on the same state under the
+  /// same parameters (no input-gain learning): bit-identical to re-evaluating, on by default; off
+  /// only for the test that checks exactly that.
+  void set_reuse_decision_evals(bool on) { reuse_evals_ = on; }
+  /// Forward passes of training steps taken from decisions so far (diagnostics).
+  int64_t reused_evals() const { return reused_evals_; }
   /// Shared counts -> this agent's state (Encode with its gains).
   std::shared_ptr<const SeanState> MakeState(std::shared_ptr<const SeanCounts> counts, double idle = 0.0) const;
+  /// The same from a shared encoding (SeanNetwork::MakeState with `encoded`).
+  std::shared_ptr<const SeanState> MakeState(std::shared_ptr<const SeanCounts> counts, double idle,
+                                             const SeanTrace& encoded) const {
+    return std::make_shared<const SeanState>(online_->MakeState(std::move(counts), idle, encoded));
+  }
 
  private:
   // Forward + head backward of the distinct samples of a batch: loss, head/gain gradient in
   // `grad`, batch_traces_ / batch_dv_ for the W part.
-  double ForwardBatch(const std::vector<int>& indices, SeanGrad* grad);
+  double ForwardBatch(const std::vector<int>& indices, SeanGrad* grad, bool use_decision_evals = false);
+  /// Forward pass of `s` computed by a decision under the current parameters, or null.
+  const SeanEval* DecisionEval(const SeanState* s) const;
+
+  /// A decision's forward pass, valid while the network's version() equals `version`.
+  struct DecisionEvalSlot {
+    std::shared_ptr<const SeanState> state;  // kept alive so that its address is not reused
+    uint64_t version = 0;
+    SeanEval eval;
+  };
 
   SeanLearnOptions learn_;
   std::unique_ptr<SeanNetwork> online_, target_;
@@ -152,6 +172,11 @@ class SeanAgent {
   std::vector<const SeanTrace*> batch_traces_;
   std::vector<SeanTrace> batch_trace_store_;  // re-encoded traces (learn_input_gain)
   std::vector<double> batch_dv_;
+  bool reuse_evals_ = true;
+  int64_t reused_evals_ = 0;
+  std::vector<DecisionEvalSlot> decision_evals_;  // ring of the last decisions' forward passes
+  std::size_t decision_next_ = 0;
+  std::vector<int> sorted_;  // ForwardBatch scratch
 };
 
 }  // namespace the_sean

@@ -181,6 +181,10 @@ class SeanNetwork {
   void Encode(const SeanCounts& counts, double idle, SeanTrace* trace, SeanLifTape* tape = nullptr) const;
   /// State of a window from its counts: Encode with the current gains.
   SeanState MakeState(std::shared_ptr<const SeanCounts> counts, double idle = 0.0) const;
+  /// The same state from `encoded`, the trace Encode gave for these counts with idle 0 under the
+  /// same gains (the idle input only appends its row): lets agents with the same input layer and
+  /// fixed gains share one Encode per tick. Requires !learn_input_gain.
+  SeanState MakeState(std::shared_ptr<const SeanCounts> counts, double idle, const SeanTrace& encoded) const;
 
   /// LI closed form and head.
   void Evaluate(const SeanTrace& trace, SeanEval* eval) const;
@@ -211,14 +215,19 @@ class SeanNetwork {
   /// Prepares `grad` for this network's shape.
   void ResetGrad(SeanGrad* grad) const;
 
+  /// Changes whenever the parameters may have changed (updates, CopyFrom, and every call of a
+  /// non-const parameter accessor below). Equal versions = same parameters (SeanAgent reuses the
+  /// forward passes of its decisions in the next training step on that basis).
+  uint64_t version() const { return version_; }
+
   // Parameter access (tests, diagnostics).
-  double& W(int row, int j) { return w_[static_cast<std::size_t>(row) * m_ + j]; }
+  double& W(int row, int j) { ++version_; return w_[static_cast<std::size_t>(row) * m_ + j]; }
   double W(int row, int j) const { return w_[static_cast<std::size_t>(row) * m_ + j]; }
-  Eigen::MatrixXd& head_w() { return head_w_; }   ///< paper: 2 x M (w^OFF, w^ON); dense: W2 (2 x M)
-  Eigen::MatrixXd& head_b() { return head_b_; }   ///< paper: 2 x M (b^OFF, b^ON); dense: b2 (2 x 1)
+  Eigen::MatrixXd& head_w() { ++version_; return head_w_; }   ///< paper: 2 x M (w^OFF, w^ON); dense: W2 (2 x M)
+  Eigen::MatrixXd& head_b() { ++version_; return head_b_; }   ///< paper: 2 x M (b^OFF, b^ON); dense: b2 (2 x 1)
   const Eigen::MatrixXd& head_w() const { return head_w_; }
   const Eigen::MatrixXd& head_b() const { return head_b_; }
-  std::vector<double>& gains() { return gains_; }  ///< per-neuron gains (empty unless learn_input_gain)
+  std::vector<double>& gains() { ++version_; return gains_; }  ///< per-neuron gains (empty unless learn_input_gain)
   double Gain(int32_t neuron) const { return gains_.empty() ? options_.input_gain : gains_[neuron]; }
   /// (1/tau_li) beta^(T-1-t) for t = 0..T-1.
   std::vector<double> KappaCoefficients(int steps) const;
@@ -239,6 +248,7 @@ class SeanNetwork {
   std::vector<uint8_t> dirty_flag_;
   std::vector<int32_t> dirty_rows_;
   bool all_dirty_ = true;
+  uint64_t version_ = 0;
   // ApplyBatchUpdate scratch
   std::vector<int32_t> batch_slot_, batch_rows_, batch_count_, batch_offset_, batch_sample_;
   std::vector<double> batch_kappa_, batch_acc_;

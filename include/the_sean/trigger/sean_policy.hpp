@@ -58,6 +58,11 @@ class SeanPolicy : public TriggerPolicy {
   /// The agent's decision on the tick's shared counts; fills `info`, returns the action.
   bool DecideAgent(Slot* slot, const std::shared_ptr<SeanCounts>& counts, int64_t tick_index,
                    AgentDecisionInfo* info);
+  /// The tick's LIF encoding (idle 0), shared by both agents: same input layer and options, and
+  /// fixed gains (no learn_input_gain), so Encode gives both the same trace but for the idle row.
+  bool share_encoding_ = false;
+  bool encoded_ = false;
+  SeanTrace encoded_trace_;
   /// Whether the slot's agent decided on this tick and awaits its reward.
   static bool Awaits(const Slot& slot, int64_t tick_index);
   /// Gives the agent the reward r (and the counterfactual OFF reward r_off) of the executed action.
