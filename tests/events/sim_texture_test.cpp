@@ -130,7 +130,13 @@ TEST(Texture, SamplesAreBilinearInterpolationsOfTheLevelTablesAndSample4MatchesS
     const v4f u = {uni(0, 500), uni(0, 500), uni(0, 500), uni(0, 500)};
     const v4f v = {uni(0, 500), uni(0, 500), uni(0, 500), uni(0, 500)};
     const float l0 = uni(-1.0f, 8.0f);
-    const v4f lod = i % 2 == 0 ? v4f{l0, l0, l0, l0} : v4f{uni(-1, 8), uni(-1, 8), uni(-1, 8), uni(-1, 8)};
+    // Same lod, independent lods, and lods around an integer (lanes on levels k and k+1 that
+    // use level k+1 alone or blend, e.g. {2.8, 3.1, 2.9, 3.2}).
+    const float c = std::floor(uni(0.0f, 7.0f));
+    const v4f lod = i % 3 == 0   ? v4f{l0, l0, l0, l0}
+                    : i % 3 == 1 ? v4f{uni(-1, 8), uni(-1, 8), uni(-1, 8), uni(-1, 8)}
+                                 : v4f{c + uni(-0.35f, 0.3f), c + uni(-0.35f, 0.3f), c + uni(-0.35f, 0.3f), c + uni(-0.35f, 0.3f)};
+    t.Prefetch4(u, v, lod);  // a hint only
     const v4f s = t.Sample4(u, v, lod);
     for (int j = 0; j < 4; ++j) {
       const float r = t.Sample(u[j], v[j], lod[j]);

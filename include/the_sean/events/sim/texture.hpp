@@ -140,11 +140,13 @@ class Texture {
     const v4f lcc = above ? zero : lc;
     const v4i k = __builtin_convertvector(lcc, v4i);
     const v4f f = lcc - __builtin_convertvector(k, v4f);
-    const v4i need = (f >= 0.75f) | ((f > 0.25f) & (f < 0.75f));
+    const v4i hi = f >= 0.75f;
+    const v4i need = (f > 0.25f) & (f < 0.75f);
+    const v4i kp = hi ? k + 1 : k;
     const int top = static_cast<int>(lv_.size()) - 1;
     const bool any = need[0] | need[1] | need[2] | need[3];
     for (int j = 0; j < 4; ++j) {
-      const Level& a = lv_[static_cast<std::size_t>(k[j])];
+      const Level& a = lv_[static_cast<std::size_t>(std::min(kp[j], top))];
       PrefetchLevel(a, u[j] * a.scale, v[j] * a.scale);
       if (any) {
         const Level& b = lv_[static_cast<std::size_t>(std::min(k[j] + 1, top))];
@@ -163,16 +165,19 @@ class Texture {
     const v4f f = lcc - __builtin_convertvector(k, v4f);
     const v4i hi = f >= 0.75f;                    // level k+1 alone
     const v4i mid = (f > 0.25f) & (f < 0.75f);    // blend of k and k+1
-    const v4f s0 = Bilinear4(k, u, v);
+    // Each lane's first lookup is at the level it uses alone or first: k+1 for `hi` lanes (k + 1
+    // <= top there, as lod < top), k otherwise; a second lookup at k+1 only where some lane blends.
+    // Per lane the same texels and the same arithmetic as Sample().
+    const v4i kp = hi ? k + 1 : k;
+    const v4f s0 = Bilinear4(kp, u, v);
     v4f out = s0;
-    const v4i need = hi | mid;
-    if (need[0] | need[1] | need[2] | need[3]) {
+    if (mid[0] | mid[1] | mid[2] | mid[3]) {
       const v4i top = {static_cast<int32_t>(lv_.size()) - 1, static_cast<int32_t>(lv_.size()) - 1,
                        static_cast<int32_t>(lv_.size()) - 1, static_cast<int32_t>(lv_.size()) - 1};
       const v4i k1 = k + 1 < top ? k + 1 : top;
       const v4f s1 = Bilinear4(k1, u, v);
       const v4f w = 2.0f * (f - 0.25f);
-      out = hi ? s1 : (mid ? s0 + w * (s1 - s0) : s0);
+      out = mid ? s0 + w * (s1 - s0) : s0;
     }
     const v4f mean = {mean_, mean_, mean_, mean_};
     return above ? mean : out;
