@@ -208,8 +208,32 @@ double SeanAgent::ForwardBatch(const std::vector<int>& indices, SeanGrad* grad, 
   std::size_t n_distinct = 0;
   for (std::size_t k = 0; k < sorted.size(); ++k) n_distinct += (k == 0 || sorted[k] != sorted[k - 1]);
   if (gains && batch_trace_store_.size() < n_distinct) batch_trace_store_.resize(n_distinct);
+  // Online forward passes of the distinct samples (fixed gains): taken from the decisions where
+  // possible, the others in one batched evaluation (same numbers as one Evaluate each).
+  batch_eval_ptr_.assign(n_distinct, nullptr);
+  if (!gains) {
+    batch_eval_traces_.clear();
+    batch_eval_slot_.clear();
+    std::size_t d = 0;
+    for (std::size_t k = 0; k < sorted.size(); ++k) {
+      if (k > 0 && sorted[k] == sorted[k - 1]) continue;
+      const SeanTransition& t = replay_.at(static_cast<std::size_t>(sorted[k]));
+      if (const SeanEval* cached = use_decision_evals ? DecisionEval(t.s.get()) : nullptr) {
+        batch_eval_ptr_[d] = cached;
+        ++reused_evals_;
+      } else {
+        batch_eval_traces_.push_back(&t.s->trace);
+        batch_eval_slot_.push_back(d);
+      }
+      ++d;
+    }
+    if (batch_evals_.size() < batch_eval_traces_.size()) batch_evals_.resize(batch_eval_traces_.size());
+    online_->EvaluateBatch(batch_eval_traces_.data(), batch_eval_traces_.size(), batch_evals_.data());
+    for (std::size_t i = 0; i < batch_eval_slot_.size(); ++i) batch_eval_ptr_[batch_eval_slot_[i]] = &batch_evals_[i];
+  }
   double loss = 0.0, ops = 0.0;
-  for (std::size_t k = 0; k < sorted.size();) {
+  std::size_t distinct = 0;
+  for (std::size_t k = 0; k < sorted.size(); ++distinct) {
     std::size_t k2 = k;
     while (k2 < sorted.size() && sorted[k2] == sorted[k]) ++k2;
     const double weight = static_cast<double>(k2 - k) * inv_b;  // multiplicity / B
@@ -226,11 +250,8 @@ double SeanAgent::ForwardBatch(const std::vector<int>& indices, SeanGrad* grad, 
       SeanTrace& store = batch_trace_store_[batch_traces_.size()];
       online_->Evaluate(*t.s, &eval_, &store, &tape_);
       tr = &store;
-    } else if (const SeanEval* cached = use_decision_evals ? DecisionEval(t.s.get()) : nullptr) {
-      ev = cached;  // the same Evaluate on the same trace and parameters
-      ++reused_evals_;
     } else {
-      online_->Evaluate(t.s->trace, &eval_);
+      ev = batch_eval_ptr_[distinct];
     }
     double dl = 0.0;
     loss += weight * SeanLoss(learn_, ev->q[t.action] - y, &dl);

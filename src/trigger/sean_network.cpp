@@ -28,10 +28,11 @@ const SeanNetworkOptions& Checked(const SeanNetworkOptions& o) {
 // vector width, so the AVX-512 kernel (8 lanes, y kept in registers over all rows) is bit-identical
 // to the SSE2 one; this file is compiled with -ffp-contract=off (no FMA contraction,
 // src/trigger/CMakeLists.txt). Test: SeanNetwork.ForwardEqualsTheGroupedScalarSum.
-void SparseRowSumEigen(double* y, const int32_t* idx, const double* kappa, std::size_t n, const double* x, int m) {
+void SparseRowSumEigen(double* y, const int32_t* idx, const double* kappa, std::size_t n, const double* x, int m,
+                       int ld) {
   Eigen::Map<Eigen::VectorXd> v(y, m);
-  auto row = [x, m, idx](std::size_t k) {
-    return Eigen::Map<const Eigen::VectorXd>(x + static_cast<std::size_t>(idx[k]) * m, m);
+  auto row = [x, m, ld, idx](std::size_t k) {
+    return Eigen::Map<const Eigen::VectorXd>(x + static_cast<std::size_t>(idx[k]) * ld, m);
   };
   std::size_t k = 0;
   for (; k + 4 <= n; k += 4) {
@@ -49,15 +50,15 @@ bool CpuHasAvx512() {
 // Columns [j0, j0 + 8 NB) of y over all rows.
 template <int NB>
 __attribute__((target("avx512f"))) void SparseRowSumBlock(double* y, const int32_t* idx, const double* kappa,
-                                                          std::size_t n, const double* x, int m, int j0) {
+                                                          std::size_t n, const double* x, int ld, int j0) {
   __m512d acc[NB];
   for (int b = 0; b < NB; ++b) acc[b] = _mm512_loadu_pd(y + j0 + 8 * b);
   std::size_t k = 0;
   for (; k + 4 <= n; k += 4) {
-    const double* r0 = x + static_cast<std::size_t>(idx[k]) * m + j0;
-    const double* r1 = x + static_cast<std::size_t>(idx[k + 1]) * m + j0;
-    const double* r2 = x + static_cast<std::size_t>(idx[k + 2]) * m + j0;
-    const double* r3 = x + static_cast<std::size_t>(idx[k + 3]) * m + j0;
+    const double* r0 = x + static_cast<std::size_t>(idx[k]) * ld + j0;
+    const double* r1 = x + static_cast<std::size_t>(idx[k + 1]) * ld + j0;
+    const double* r2 = x + static_cast<std::size_t>(idx[k + 2]) * ld + j0;
+    const double* r3 = x + static_cast<std::size_t>(idx[k + 3]) * ld + j0;
     const __m512d k0 = _mm512_set1_pd(kappa[k]), k1 = _mm512_set1_pd(kappa[k + 1]);
     const __m512d k2 = _mm512_set1_pd(kappa[k + 2]), k3 = _mm512_set1_pd(kappa[k + 3]);
     for (int b = 0; b < NB; ++b) {
@@ -69,7 +70,7 @@ __attribute__((target("avx512f"))) void SparseRowSumBlock(double* y, const int32
     }
   }
   for (; k < n; ++k) {
-    const double* r = x + static_cast<std::size_t>(idx[k]) * m + j0;
+    const double* r = x + static_cast<std::size_t>(idx[k]) * ld + j0;
     const __m512d kk = _mm512_set1_pd(kappa[k]);
     for (int b = 0; b < NB; ++b) acc[b] = _mm512_add_pd(acc[b], _mm512_mul_pd(kk, _mm512_loadu_pd(r + 8 * b)));
   }
@@ -77,34 +78,122 @@ __attribute__((target("avx512f"))) void SparseRowSumBlock(double* y, const int32
 }
 
 __attribute__((target("avx512f"))) void SparseRowSumAvx512(double* y, const int32_t* idx, const double* kappa,
-                                                           std::size_t n, const double* x, int m) {
+                                                           std::size_t n, const double* x, int m, int ld) {
   int j = 0;
-  for (; j + 64 <= m; j += 64) SparseRowSumBlock<8>(y, idx, kappa, n, x, m, j);
-  for (; j + 8 <= m; j += 8) SparseRowSumBlock<1>(y, idx, kappa, n, x, m, j);
+  for (; j + 64 <= m; j += 64) SparseRowSumBlock<8>(y, idx, kappa, n, x, ld, j);
+  for (; j + 8 <= m; j += 8) SparseRowSumBlock<1>(y, idx, kappa, n, x, ld, j);
   for (; j < m; ++j) {  // scalar tail, same order
     double acc = y[j];
     std::size_t k = 0;
     for (; k + 4 <= n; k += 4) {
       const double* r = x + j;
-      acc = acc + ((kappa[k] * r[static_cast<std::size_t>(idx[k]) * m] +
-                    kappa[k + 1] * r[static_cast<std::size_t>(idx[k + 1]) * m]) +
-                   (kappa[k + 2] * r[static_cast<std::size_t>(idx[k + 2]) * m] +
-                    kappa[k + 3] * r[static_cast<std::size_t>(idx[k + 3]) * m]));
+      acc = acc + ((kappa[k] * r[static_cast<std::size_t>(idx[k]) * ld] +
+                    kappa[k + 1] * r[static_cast<std::size_t>(idx[k + 1]) * ld]) +
+                   (kappa[k + 2] * r[static_cast<std::size_t>(idx[k + 2]) * ld] +
+                    kappa[k + 3] * r[static_cast<std::size_t>(idx[k + 3]) * ld]));
     }
-    for (; k < n; ++k) acc = acc + kappa[k] * x[static_cast<std::size_t>(idx[k]) * m + j];
+    for (; k < n; ++k) acc = acc + kappa[k] * x[static_cast<std::size_t>(idx[k]) * ld + j];
     y[j] = acc;
+  }
+}
+
+// The same sums for several outputs y_b over the same x (the forward passes of a training batch),
+// 8 columns at a time for all outputs: the 8-column slice of W is reused from L1 by every sample
+// instead of streaming whole rows from L2 once per sample. Same order per element as above.
+// One output's 8 columns: groups of four rows [g0, g1) (g counts groups), then, if `finish`, the
+// single remaining rows.
+struct ManyLane {
+  const int32_t* idx;
+  const double* kappa;
+  std::size_t n;
+};
+
+__attribute__((target("avx512f"))) inline __m512d Group4(__m512d acc, const ManyLane& l, std::size_t k,
+                                                         const double* xj, int ld) {
+  const __m512d t01 = _mm512_add_pd(
+      _mm512_mul_pd(_mm512_set1_pd(l.kappa[k]), _mm512_loadu_pd(xj + static_cast<std::size_t>(l.idx[k]) * ld)),
+      _mm512_mul_pd(_mm512_set1_pd(l.kappa[k + 1]), _mm512_loadu_pd(xj + static_cast<std::size_t>(l.idx[k + 1]) * ld)));
+  const __m512d t23 = _mm512_add_pd(
+      _mm512_mul_pd(_mm512_set1_pd(l.kappa[k + 2]), _mm512_loadu_pd(xj + static_cast<std::size_t>(l.idx[k + 2]) * ld)),
+      _mm512_mul_pd(_mm512_set1_pd(l.kappa[k + 3]), _mm512_loadu_pd(xj + static_cast<std::size_t>(l.idx[k + 3]) * ld)));
+  return _mm512_add_pd(acc, _mm512_add_pd(t01, t23));
+}
+
+__attribute__((target("avx512f"))) inline __m512d Rest(__m512d acc, const ManyLane& l, std::size_t k,
+                                                       const double* xj, int ld) {
+  for (std::size_t g = k; g + 4 <= l.n; g += 4) acc = Group4(acc, l, g, xj, ld);
+  for (std::size_t r = l.n & ~std::size_t(3); r < l.n; ++r) {
+    acc = _mm512_add_pd(acc, _mm512_mul_pd(_mm512_set1_pd(l.kappa[r]),
+                                           _mm512_loadu_pd(xj + static_cast<std::size_t>(l.idx[r]) * ld)));
+  }
+  return acc;
+}
+
+__attribute__((target("avx512f"))) void SparseRowSumManyAvx512(double* const* ys, const SeanTrace* const* tr,
+                                                               std::size_t nb, const double* x, int m, int ld) {
+  int j0 = 0;
+  for (; j0 + 8 <= m; j0 += 8) {
+    const double* xj = x + j0;
+    std::size_t b = 0;
+    for (; b + 2 <= nb; b += 2) {  // two outputs at a time: independent add chains
+      const ManyLane l0{tr[b]->row.data(), tr[b]->kappa.data(), tr[b]->row.size()};
+      const ManyLane l1{tr[b + 1]->row.data(), tr[b + 1]->kappa.data(), tr[b + 1]->row.size()};
+      __m512d a0 = _mm512_loadu_pd(ys[b] + j0), a1 = _mm512_loadu_pd(ys[b + 1] + j0);
+      const std::size_t both = std::min(l0.n, l1.n) & ~std::size_t(3);
+      std::size_t k = 0;
+      for (; k < both; k += 4) {
+        a0 = Group4(a0, l0, k, xj, ld);
+        a1 = Group4(a1, l1, k, xj, ld);
+      }
+      _mm512_storeu_pd(ys[b] + j0, Rest(a0, l0, k, xj, ld));
+      _mm512_storeu_pd(ys[b + 1] + j0, Rest(a1, l1, k, xj, ld));
+    }
+    for (; b < nb; ++b) {
+      const ManyLane l{tr[b]->row.data(), tr[b]->kappa.data(), tr[b]->row.size()};
+      _mm512_storeu_pd(ys[b] + j0, Rest(_mm512_loadu_pd(ys[b] + j0), l, 0, xj, ld));
+    }
+  }
+  for (; j0 < m; ++j0) {  // scalar tail, same order
+    for (std::size_t b = 0; b < nb; ++b) {
+      const int32_t* idx = tr[b]->row.data();
+      const double* kappa = tr[b]->kappa.data();
+      const std::size_t n = tr[b]->row.size();
+      const double* xj = x + j0;
+      double acc = ys[b][j0];
+      std::size_t k = 0;
+      for (; k + 4 <= n; k += 4) {
+        acc = acc + ((kappa[k] * xj[static_cast<std::size_t>(idx[k]) * ld] +
+                      kappa[k + 1] * xj[static_cast<std::size_t>(idx[k + 1]) * ld]) +
+                     (kappa[k + 2] * xj[static_cast<std::size_t>(idx[k + 2]) * ld] +
+                      kappa[k + 3] * xj[static_cast<std::size_t>(idx[k + 3]) * ld]));
+      }
+      for (; k < n; ++k) acc = acc + kappa[k] * xj[static_cast<std::size_t>(idx[k]) * ld];
+      ys[b][j0] = acc;
+    }
   }
 }
 #endif
 
-void SparseRowSum(double* y, const int32_t* idx, const double* kappa, std::size_t n, const double* x, int m) {
+void SparseRowSum(double* y, const int32_t* idx, const double* kappa, std::size_t n, const double* x, int m, int ld) {
 #ifdef TSB_SEAN_AVX512
   if (CpuHasAvx512()) {
-    SparseRowSumAvx512(y, idx, kappa, n, x, m);
+    SparseRowSumAvx512(y, idx, kappa, n, x, m, ld);
     return;
   }
 #endif
-  SparseRowSumEigen(y, idx, kappa, n, x, m);
+  SparseRowSumEigen(y, idx, kappa, n, x, m, ld);
+}
+
+void SparseRowSumMany(double* const* ys, const SeanTrace* const* tr, std::size_t nb, const double* x, int m, int ld) {
+#ifdef TSB_SEAN_AVX512
+  if (CpuHasAvx512()) {
+    SparseRowSumManyAvx512(ys, tr, nb, x, m, ld);
+    return;
+  }
+#endif
+  for (std::size_t b = 0; b < nb; ++b) {
+    SparseRowSumEigen(ys[b], tr[b]->row.data(), tr[b]->kappa.data(), tr[b]->row.size(), x, m, ld);
+  }
 }
 }  // namespace
 
@@ -206,8 +295,13 @@ SeanNetwork::SeanNetwork(const SeanNetworkOptions& options, int width, int heigh
 
   Rng rng(HashKeys(seed, 0x5ea17e7ULL));
   const double bound = 1.0 / std::sqrt(static_cast<double>(n_rows_));
-  w_.resize(static_cast<std::size_t>(n_rows_) * m_);
-  for (double& x : w_) x = rng.Uniform(-bound, bound);
+  // Rows padded by 8 doubles: a stride of 1 KB (M = 128) would map the same columns of all rows to
+  // a few L1 sets (the batched forward reads 8 columns of every row). Initialised in the same order.
+  ld_ = m_ + 8;
+  w_.assign(static_cast<std::size_t>(n_rows_) * ld_, 0.0);
+  for (int r = 0; r < n_rows_; ++r) {
+    for (int j = 0; j < m_; ++j) w_[static_cast<std::size_t>(r) * ld_ + j] = rng.Uniform(-bound, bound);
+  }
   if (options_.head == SeanHead::kPaper) {
     head_w_.resize(2, m_);
     head_b_.resize(2, m_);
@@ -398,8 +492,22 @@ void SeanNetwork::Evaluate(const SeanTrace& trace, SeanEval* eval) const {
   Eigen::VectorXd& v = eval->v;
   v.setConstant(m_, options_.v_reset);
   // V_j = V_r + sum_i kappa_i W_ij, four rows at a time (same order online and in replay).
-  SparseRowSum(v.data(), trace.row.data(), trace.kappa.data(), trace.row.size(), w_.data(), m_);
-  const double* vp = v.data();
+  SparseRowSum(v.data(), trace.row.data(), trace.kappa.data(), trace.row.size(), w_.data(), m_, ld_);
+  Head(eval);
+}
+
+void SeanNetwork::EvaluateBatch(const SeanTrace* const* traces, std::size_t n, SeanEval* evals) const {
+  batch_v_.resize(n);
+  for (std::size_t b = 0; b < n; ++b) {
+    evals[b].v.setConstant(m_, options_.v_reset);
+    batch_v_[b] = evals[b].v.data();
+  }
+  SparseRowSumMany(batch_v_.data(), traces, n, w_.data(), m_, ld_);
+  for (std::size_t b = 0; b < n; ++b) Head(&evals[b]);
+}
+
+void SeanNetwork::Head(SeanEval* eval) const {
+  const double* vp = eval->v.data();
   eval->act.resize(2, m_);
   if (options_.head == SeanHead::kPaper) {
     for (int a = 0; a < 2; ++a) {
@@ -514,7 +622,7 @@ void SeanNetwork::Backward(const SeanTrace& trace, const SeanEval& eval, const s
 void SeanNetwork::ApplyGradient(const SeanGrad& grad, double lr) {
   for (std::size_t k = 0; k < grad.rows().size(); ++k) {
     const int32_t r = grad.rows()[k];
-    Eigen::Map<Eigen::VectorXd> w(w_.data() + static_cast<std::size_t>(r) * m_, m_);
+    Eigen::Map<Eigen::VectorXd> w(w_.data() + static_cast<std::size_t>(r) * ld_, m_);
     w -= lr * Eigen::Map<const Eigen::VectorXd>(grad.RowData(k), m_);
     if (!dirty_flag_[r]) {
       dirty_flag_[r] = 1;
@@ -568,14 +676,14 @@ double SeanNetwork::ApplyBatchUpdate(const std::vector<const SeanTrace*>& traces
     acc.setZero();
     const int32_t e0 = batch_offset_[k];
     SparseRowSum(acc.data(), batch_sample_.data() + e0, batch_kappa_.data() + e0,
-                 static_cast<std::size_t>(batch_offset_[k + 1] - e0), dv.data(), m_);
+                 static_cast<std::size_t>(batch_offset_[k + 1] - e0), dv.data(), m_, m_);
     norm2 += acc.squaredNorm();
   }
   const double norm = std::sqrt(norm2);
   const double step = lr * ((max_norm > 0.0 && norm > max_norm) ? max_norm / norm : 1.0);
   for (std::size_t k = 0; k < nr; ++k) {
     const int32_t r = batch_rows_[k];
-    Eigen::Map<Eigen::VectorXd>(w_.data() + static_cast<std::size_t>(r) * m_, m_) -=
+    Eigen::Map<Eigen::VectorXd>(w_.data() + static_cast<std::size_t>(r) * ld_, m_) -=
         step * Eigen::Map<const Eigen::VectorXd>(batch_acc_.data() + k * m_, m_);
     if (!dirty_flag_[r]) {
       dirty_flag_[r] = 1;
@@ -592,12 +700,12 @@ double SeanNetwork::ApplyBatchUpdate(const std::vector<const SeanTrace*>& traces
 }
 
 void SeanNetwork::CopyFrom(SeanNetwork& src) {
-  TSB_ASSERT(src.w_.size() == w_.size() && src.m_ == m_);
+  TSB_ASSERT(src.w_.size() == w_.size() && src.m_ == m_ && src.ld_ == ld_);
   if (src.all_dirty_) {
     w_ = src.w_;
   } else {
     for (int32_t r : src.dirty_rows_) {
-      std::copy_n(src.w_.data() + static_cast<std::size_t>(r) * m_, m_, w_.data() + static_cast<std::size_t>(r) * m_);
+      std::copy_n(src.w_.data() + static_cast<std::size_t>(r) * ld_, m_, w_.data() + static_cast<std::size_t>(r) * ld_);
     }
   }
   for (int32_t r : src.dirty_rows_) src.dirty_flag_[r] = 0;

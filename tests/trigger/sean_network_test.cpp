@@ -554,6 +554,18 @@ TEST(SeanNetwork, ForwardAndBatchUpdateEqualTheGroupedScalarSums) {
       ASSERT_EQ(e.v[j], ref) << "j " << j;  // bit-identical
     }
   }
+  // The batched forward of a training step equals one Evaluate per trace.
+  std::vector<const SeanTrace*> tptr;
+  for (const SeanTrace& t : traces) tptr.push_back(&t);
+  std::vector<SeanEval> batch(traces.size());
+  cnet.EvaluateBatch(tptr.data(), tptr.size(), batch.data());
+  for (std::size_t b = 0; b < traces.size(); ++b) {
+    SeanEval e;
+    cnet.Evaluate(traces[b], &e);
+    for (int j = 0; j < m; ++j) ASSERT_EQ(batch[b].v[j], e.v[j]) << "sample " << b << " j " << j;
+    EXPECT_EQ(batch[b].act, e.act);
+    EXPECT_EQ(batch[b].q, e.q);
+  }
   // Batch update: gradient row r = sum_b kappa_br dv_b in sample order, then W -= lr g (no clipping).
   std::vector<double> dv(traces.size() * static_cast<std::size_t>(m));
   for (double& x : dv) x = rng.Uniform(-1.0, 1.0);

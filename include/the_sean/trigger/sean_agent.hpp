@@ -177,6 +177,10 @@ class SeanAgent {
   std::vector<DecisionEvalSlot> decision_evals_;  // ring of the last decisions' forward passes
   std::size_t decision_next_ = 0;
   std::vector<int> sorted_;  // ForwardBatch scratch
+  std::vector<const SeanEval*> batch_eval_ptr_;
+  std::vector<const SeanTrace*> batch_eval_traces_;
+  std::vector<std::size_t> batch_eval_slot_;
+  std::vector<SeanEval> batch_evals_;
 };
 
 }  // namespace the_sean

@@ -188,6 +188,8 @@ class SeanNetwork {
 
   /// LI closed form and head.
   void Evaluate(const SeanTrace& trace, SeanEval* eval) const;
+  /// Evaluate(traces[b], &evals[b]) for b < n, bit-identical, faster for many traces (training batch).
+  void EvaluateBatch(const SeanTrace* const* traces, std::size_t n, SeanEval* evals) const;
   /// Evaluate on a state, re-encoding it first if the gains are trainable (trace cached otherwise).
   void Evaluate(const SeanState& state, SeanEval* eval, SeanTrace* scratch_trace = nullptr,
                 SeanLifTape* tape = nullptr) const;
@@ -221,8 +223,8 @@ class SeanNetwork {
   uint64_t version() const { return version_; }
 
   // Parameter access (tests, diagnostics).
-  double& W(int row, int j) { ++version_; return w_[static_cast<std::size_t>(row) * m_ + j]; }
-  double W(int row, int j) const { return w_[static_cast<std::size_t>(row) * m_ + j]; }
+  double& W(int row, int j) { ++version_; return w_[static_cast<std::size_t>(row) * ld_ + j]; }
+  double W(int row, int j) const { return w_[static_cast<std::size_t>(row) * ld_ + j]; }
   Eigen::MatrixXd& head_w() { ++version_; return head_w_; }   ///< paper: 2 x M (w^OFF, w^ON); dense: W2 (2 x M)
   Eigen::MatrixXd& head_b() { ++version_; return head_b_; }   ///< paper: 2 x M (b^OFF, b^ON); dense: b2 (2 x 1)
   const Eigen::MatrixXd& head_w() const { return head_w_; }
@@ -233,15 +235,17 @@ class SeanNetwork {
   std::vector<double> KappaCoefficients(int steps) const;
 
  private:
-  const double* RowPtr(int32_t row) const { return w_.data() + static_cast<std::size_t>(row) * m_; }
+  const double* RowPtr(int32_t row) const { return w_.data() + static_cast<std::size_t>(row) * ld_; }
   Eigen::Map<const Eigen::VectorXd> RowMap(int32_t row) const { return Eigen::Map<const Eigen::VectorXd>(RowPtr(row), m_); }
   double Act(double x) const;
+  void Head(SeanEval* eval) const;  // head of Evaluate on eval->v
   double ActGrad(double x, double act) const;  // derivative at x given act = Act(x)
 
   SeanNetworkOptions options_;
   SeanInputLayout layout_;
   int n_inputs_, n_rows_, m_;
-  std::vector<double> w_;         // n_rows_ x m_, row-major (one row of M weights per input neuron)
+  int ld_ = 0;                    // row stride of w_ (m_ + 8, see the constructor)
+  std::vector<double> w_;         // n_rows_ x m_, row-major (one row of M weights per input neuron), stride ld_
   Eigen::MatrixXd head_w_, head_b_;
   std::vector<double> gains_;
   // changed-row tracking for CopyFrom
@@ -255,6 +259,7 @@ class SeanNetwork {
   // scratch (Encode is not thread-safe)
   mutable std::vector<double> coef_;
   mutable int coef_steps_ = -1;
+  mutable std::vector<double*> batch_v_;  // EvaluateBatch scratch
 };
 
 /// SpikingJelly LIF backward (decay_input, hard reset, detach_reset = false) of one neuron over
