@@ -347,10 +347,17 @@ SeanCounts SeanInputLayout::Count(const EventArray& events, std::size_t begin, s
   SeanCounts c;
   c.steps = steps;
   c.n_events = static_cast<int64_t>(end - begin);
-  // Pass 1: active neurons in order of first event, dense local counts [active x T].
+  // Pass 1: active neurons in order of first event (slot_ marks them), integer counts per neuron
+  // and step in a dense [neurons x T] table (no indirection through the slot, integer increments:
+  // the same counts as float increments, exact below 2^24 events per neuron and step).
   // Step of an event: k = ceil((t - t0) / step) - 1 clamped to [0, T-1]. Events are usually
   // time-ordered, so k is tracked incrementally against the step's end (t0 + (k+1) step]; an event
   // before the current step (unordered input) falls back to the division. Same k either way.
+  const std::size_t need = static_cast<std::size_t>(num_neurons()) * static_cast<std::size_t>(steps);
+  if (dense_.size() < need) dense_.resize(need, 0);  // all zero between calls
+  int32_t* dense = dense_.data();
+  int32_t* seen = slot_.data();
+  c.neuron.reserve(static_cast<std::size_t>(num_neurons()));
   int64_t k_cur = 0, k_end = t0 + step_ns;  // step k_cur covers (k_end - step, k_end]
   for (std::size_t e = begin; e < end; ++e) {
     const int x = events.x[e], y = events.y[e];
@@ -358,12 +365,9 @@ SeanCounts SeanInputLayout::Count(const EventArray& events, std::size_t begin, s
                "SEAN: event {} at ({}, {}) outside the {}x{} sensor", e, x, y, width_, height_);
     const int32_t cell = row_of_y_[y] + cell_of_x_[x];
     const int32_t n = channels_ == 2 ? cell * 2 + (events.p[e] ? 1 : 0) : cell;
-    int32_t& s = slot_[n];
-    if (s < 0) {
-      s = static_cast<int32_t>(c.neuron.size());
+    if (seen[n] < 0) {
+      seen[n] = 0;
       c.neuron.push_back(n);
-      const std::size_t need = c.neuron.size() * static_cast<std::size_t>(steps);
-      if (local_.size() < need) local_.resize(std::max(need, 2 * local_.size()), 0.0f);
     }
     const int64_t t = events.t_ns[e];
     int64_t k;
@@ -380,22 +384,24 @@ SeanCounts SeanInputLayout::Count(const EventArray& events, std::size_t begin, s
       k = d <= 0 ? 0 : (d + step_ns - 1) / step_ns - 1;
       if (k >= steps) k = steps - 1;
     }
-    local_[static_cast<std::size_t>(s) * steps + k] += 1.0f;
+    ++dense[static_cast<std::size_t>(n) * steps + k];
   }
   // Pass 2: sparse entries per neuron; clear the scratch.
   c.offset.reserve(c.neuron.size() + 1);
   c.offset.push_back(0);
+  c.step.reserve(c.neuron.size() * static_cast<std::size_t>(steps));
+  c.count.reserve(c.neuron.size() * static_cast<std::size_t>(steps));
   for (std::size_t k = 0; k < c.neuron.size(); ++k) {
-    float* row = local_.data() + k * steps;
+    int32_t* row = dense + static_cast<std::size_t>(c.neuron[k]) * steps;
     for (int t = 0; t < steps; ++t) {
-      if (row[t] != 0.0f) {
+      if (row[t] != 0) {
         c.step.push_back(static_cast<int16_t>(t));
-        c.count.push_back(row[t]);
-        row[t] = 0.0f;
+        c.count.push_back(static_cast<float>(row[t]));
+        row[t] = 0;
       }
     }
     c.offset.push_back(static_cast<int32_t>(c.step.size()));
-    slot_[c.neuron[k]] = -1;
+    seen[c.neuron[k]] = -1;
   }
   return c;
 }

@@ -155,8 +155,8 @@ class SeanInputLayout {
   int width_, height_, cell_px_, cells_x_, cells_y_, channels_;
   int64_t step_ns_;
   std::vector<int32_t> cell_of_x_, row_of_y_;  // x / cell_px, (y / cell_px) cells_x
-  mutable std::vector<int32_t> slot_;
-  mutable std::vector<float> local_;
+  mutable std::vector<int32_t> slot_;   // >= 0: neuron seen in this window
+  mutable std::vector<int32_t> dense_;  // counts per neuron and step, zero between calls
 };
 
 class SeanNetwork {
