@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <utility>
 
-#include "cpu_features.hpp"
+#include "the_sean/util/cpu_features.hpp"
 #include "dynamic_batches.hpp"
 #include "the_sean/util/error.hpp"
 #include "the_sean/util/thread_pool.hpp"
@@ -415,7 +415,7 @@ void RegularizeMap(const RegularizationParams& params, const RectifiedCamera& ca
   auto row_count = [&](int r, int c) {
     return integral[static_cast<std::size_t>(r + 1) * (W + 1) + c] - integral[static_cast<std::size_t>(r) * (W + 1) + c];
   };
-  const bool avx = mapping_detail::CpuHasAvx();
+  const bool avx = CpuHasAvx();
   // Per point: its close set (indices of the window's points compatible with it, in window
   // raster order) or none (invalid, too few neighbours, or at most min_close close points:
   // rho_new = -1 or unchanged without running the fusion). The fusion of a close set is one long

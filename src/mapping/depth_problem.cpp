@@ -6,7 +6,7 @@
 #include <cfloat>
 #include <cmath>
 
-#include "cpu_features.hpp"
+#include "the_sean/util/cpu_features.hpp"
 #include "the_sean/util/error.hpp"
 
 namespace the_sean {
@@ -101,7 +101,7 @@ bool DepthProblem::Patch(const cv::Mat& img, const Vec2& x, double* out) const {
   // so the same rounding) as blending the four corners per output pixel.
   double* hrow = hrow_.data();
   double* src = src_.data();
-  if (w + 1 <= 16 && mapping_detail::CpuHasAvx()) {
+  if (w + 1 <= 16 && CpuHasAvx()) {
     PatchAvx(img, r0, c0, w, h, q1, q2, q3, q4, hrow, src, out);
     return true;
   }
@@ -280,7 +280,7 @@ bool DepthProblem::Evaluate(double rho, double* f, double* sum_sq) const {
   for (int k = 0; k < n; ++k) rr[k] = r[k] * r[k];
   // The sum of squares rides along the weighting loop (the same sequential order as a plain
   // loop over f), where it overlaps the divisions and square roots instead of following them.
-  const double ss = mapping_detail::CpuHasAvx() ? StudentTWeightsAvx(rr, r, n, nu, s2_prior, f)
+  const double ss = CpuHasAvx() ? StudentTWeightsAvx(rr, r, n, nu, s2_prior, f)
                                 : StudentTWeightsSse2(rr, r, n, nu, s2_prior, f);
   if (sum_sq != nullptr) *sum_sq = ss;
   return true;

@@ -9,6 +9,7 @@
 #define TSB_SEAN_AVX512 1
 #endif
 
+#include "the_sean/util/cpu_features.hpp"
 #include "the_sean/util/error.hpp"
 #include "the_sean/util/rng.hpp"
 
@@ -27,7 +28,7 @@ const SeanNetworkOptions& Checked(const SeanNetworkOptions& o) {
 // element j is computed by the same multiplications and additions in the same order whatever the
 // vector width, so the AVX-512 kernel (8 lanes, y kept in registers over all rows) is bit-identical
 // to the SSE2 one; this file is compiled with -ffp-contract=off (no FMA contraction,
-// src/trigger/CMakeLists.txt). Test: SeanNetwork.ForwardEqualsTheGroupedScalarSum.
+// src/trigger/CMakeLists.txt). Test: SeanNetwork.ForwardAndBatchUpdateEqualTheGroupedScalarSums.
 void SparseRowSumEigen(double* y, const int32_t* idx, const double* kappa, std::size_t n, const double* x, int m,
                        int ld) {
   Eigen::Map<Eigen::VectorXd> v(y, m);
@@ -42,10 +43,20 @@ void SparseRowSumEigen(double* y, const int32_t* idx, const double* kappa, std::
 }
 
 #ifdef TSB_SEAN_AVX512
-bool CpuHasAvx512() {
-  static const bool has = __builtin_cpu_supports("avx512f");
-  return has;
+// One column of the sum, scalar, in the same grouped order (acc + y_j's sum over xj[idx_k ld]):
+// the tails of the AVX-512 kernels below when m is not a multiple of 8.
+inline double ColumnSum(double acc, const int32_t* idx, const double* kappa, std::size_t n, const double* xj, int ld) {
+  std::size_t k = 0;
+  for (; k + 4 <= n; k += 4) {
+    acc = acc + ((kappa[k] * xj[static_cast<std::size_t>(idx[k]) * ld] +
+                  kappa[k + 1] * xj[static_cast<std::size_t>(idx[k + 1]) * ld]) +
+                 (kappa[k + 2] * xj[static_cast<std::size_t>(idx[k + 2]) * ld] +
+                  kappa[k + 3] * xj[static_cast<std::size_t>(idx[k + 3]) * ld]));
+  }
+  for (; k < n; ++k) acc = acc + kappa[k] * xj[static_cast<std::size_t>(idx[k]) * ld];
+  return acc;
 }
+
 
 // Columns [j0, j0 + 8 NB) of y over all rows.
 template <int NB>
@@ -82,26 +93,13 @@ __attribute__((target("avx512f"))) void SparseRowSumAvx512(double* y, const int3
   int j = 0;
   for (; j + 64 <= m; j += 64) SparseRowSumBlock<8>(y, idx, kappa, n, x, ld, j);
   for (; j + 8 <= m; j += 8) SparseRowSumBlock<1>(y, idx, kappa, n, x, ld, j);
-  for (; j < m; ++j) {  // scalar tail, same order
-    double acc = y[j];
-    std::size_t k = 0;
-    for (; k + 4 <= n; k += 4) {
-      const double* r = x + j;
-      acc = acc + ((kappa[k] * r[static_cast<std::size_t>(idx[k]) * ld] +
-                    kappa[k + 1] * r[static_cast<std::size_t>(idx[k + 1]) * ld]) +
-                   (kappa[k + 2] * r[static_cast<std::size_t>(idx[k + 2]) * ld] +
-                    kappa[k + 3] * r[static_cast<std::size_t>(idx[k + 3]) * ld]));
-    }
-    for (; k < n; ++k) acc = acc + kappa[k] * x[static_cast<std::size_t>(idx[k]) * ld + j];
-    y[j] = acc;
-  }
+  for (; j < m; ++j) y[j] = ColumnSum(y[j], idx, kappa, n, x + j, ld);  // scalar tail, same order
 }
 
 // The same sums for several outputs y_b over the same x (the forward passes of a training batch),
 // 8 columns at a time for all outputs: the 8-column slice of W is reused from L1 by every sample
 // instead of streaming whole rows from L2 once per sample. Same order per element as above.
-// One output's 8 columns: groups of four rows [g0, g1) (g counts groups), then, if `finish`, the
-// single remaining rows.
+// ManyLane: one output's rows; Group4 adds rows k..k+3 to 8 columns, Rest the rows from k on.
 struct ManyLane {
   const int32_t* idx;
   const double* kappa;
@@ -155,20 +153,7 @@ __attribute__((target("avx512f"))) void SparseRowSumManyAvx512(double* const* ys
   }
   for (; j0 < m; ++j0) {  // scalar tail, same order
     for (std::size_t b = 0; b < nb; ++b) {
-      const int32_t* idx = tr[b]->row.data();
-      const double* kappa = tr[b]->kappa.data();
-      const std::size_t n = tr[b]->row.size();
-      const double* xj = x + j0;
-      double acc = ys[b][j0];
-      std::size_t k = 0;
-      for (; k + 4 <= n; k += 4) {
-        acc = acc + ((kappa[k] * xj[static_cast<std::size_t>(idx[k]) * ld] +
-                      kappa[k + 1] * xj[static_cast<std::size_t>(idx[k + 1]) * ld]) +
-                     (kappa[k + 2] * xj[static_cast<std::size_t>(idx[k + 2]) * ld] +
-                      kappa[k + 3] * xj[static_cast<std::size_t>(idx[k + 3]) * ld]));
-      }
-      for (; k < n; ++k) acc = acc + kappa[k] * xj[static_cast<std::size_t>(idx[k]) * ld];
-      ys[b][j0] = acc;
+      ys[b][j0] = ColumnSum(ys[b][j0], tr[b]->row.data(), tr[b]->kappa.data(), tr[b]->row.size(), x + j0, ld);
     }
   }
 }
@@ -176,7 +161,7 @@ __attribute__((target("avx512f"))) void SparseRowSumManyAvx512(double* const* ys
 
 void SparseRowSum(double* y, const int32_t* idx, const double* kappa, std::size_t n, const double* x, int m, int ld) {
 #ifdef TSB_SEAN_AVX512
-  if (CpuHasAvx512()) {
+  if (CpuHasAvx512f()) {
     SparseRowSumAvx512(y, idx, kappa, n, x, m, ld);
     return;
   }
@@ -186,7 +171,7 @@ void SparseRowSum(double* y, const int32_t* idx, const double* kappa, std::size_
 
 void SparseRowSumMany(double* const* ys, const SeanTrace* const* tr, std::size_t nb, const double* x, int m, int ld) {
 #ifdef TSB_SEAN_AVX512
-  if (CpuHasAvx512()) {
+  if (CpuHasAvx512f()) {
     SparseRowSumManyAvx512(ys, tr, nb, x, m, ld);
     return;
   }

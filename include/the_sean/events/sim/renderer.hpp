@@ -114,6 +114,19 @@ struct TileGrid {
   int y_end(int t) const { return std::min(height, y_begin(t) + tile); }
 };
 
+/// Separating axis test of a plane's projected polygon against the box [x0, x1] x [y0, y1] with
+/// the polygon's edges (the box axes are the caller's test): true if an edge separates them.
+template <typename Real>
+bool EdgeSeparates(const CameraPlane<Real>& p, double x0, double x1, double y0, double y1) {
+  for (int k = 0; k < p.npoly; ++k) {
+    // Outward normal of a counter-clockwise polygon: (ey, -ex).
+    const double ex = p.ex[k], ey = p.ey[k], rx = p.rx[k], ry = p.ry[k];
+    const double cx = ey > 0 ? x0 : x1, cy = ex > 0 ? y1 : y0;  // box corner furthest inside
+    if (ey * (cx - rx) - ex * (cy - ry) > p.margin[k]) return true;
+  }
+  return false;
+}
+
 /// Indices (into `planes`, order kept) of the planes whose box overlaps tile `t`.
 template <typename Real>
 void TileCandidates(const std::vector<CameraPlane<Real>>& planes, const TileGrid& grid, int t,
@@ -123,15 +136,7 @@ void TileCandidates(const std::vector<CameraPlane<Real>>& planes, const TileGrid
   for (std::size_t i = 0; i < planes.size(); ++i) {
     const auto& p = planes[i];
     if (p.bx1 < x0 || p.bx0 > x1 || p.by1 < y0 || p.by0 > y1) continue;
-    // Separating axis test with the polygon's edges (the box axes were tested above).
-    bool separated = false;
-    for (int k = 0; k < p.npoly && !separated; ++k) {
-      // Outward normal of a counter-clockwise polygon: (ey, -ex).
-      const double ex = p.ex[k], ey = p.ey[k], rx = p.rx[k], ry = p.ry[k];
-      const double cx = ey > 0 ? x0 : x1, cy = ex > 0 ? y1 : y0;  // box corner furthest inside
-      separated = ey * (cx - rx) - ex * (cy - ry) > p.margin[k];
-    }
-    if (!separated) out->push_back(static_cast<int32_t>(i));
+    if (!EdgeSeparates(p, x0, x1, y0, y1)) out->push_back(static_cast<int32_t>(i));
   }
 }
 
@@ -145,14 +150,7 @@ void TileCandidates(const std::vector<CameraPlane<Real>>& planes, const Real* bo
   const double x0 = grid.bx0[t], x1 = grid.bx1[t], y0 = grid.by0[t], y1 = grid.by1[t];
   const std::size_t n = planes.size();
   auto sat = [&](std::size_t i) {
-    const auto& p = planes[i];
-    bool separated = false;
-    for (int k = 0; k < p.npoly && !separated; ++k) {
-      const double ex = p.ex[k], ey = p.ey[k], rx = p.rx[k], ry = p.ry[k];
-      const double cx = ey > 0 ? x0 : x1, cy = ex > 0 ? y1 : y0;
-      separated = ey * (cx - rx) - ex * (cy - ry) > p.margin[k];
-    }
-    if (!separated) out->push_back(static_cast<int32_t>(i));
+    if (!EdgeSeparates(planes[i], x0, x1, y0, y1)) out->push_back(static_cast<int32_t>(i));
   };
   std::size_t i = 0;
   if constexpr (std::is_same<Real, float>::value) {
