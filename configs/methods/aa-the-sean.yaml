@@ -19,8 +19,12 @@ trigger:
     # independent tuning twins (other scene seeds; MVSEC/DSEC trajectory segments outside every
     # evaluation window): AA-THE-SEAN vs esvo2 APE -0.4 %, TTR -16.5 %, MTR -73.1 % (6 twins, 2 seeds);
     # 27.5 % of the maps there are forced by the max-idle rule.
+    # Round 4 (2026-12-15, results/sean/tune4, same tuning twins, rule fixed before the runs):
+    # cell_px 32 (4x fewer LI inputs, SEAN 2.2-2.4x cheaper per tick): tuning APE -2.1 %, TTR -11.8 %,
+    # MTR -73.2 % vs esvo2 (cell 16: -0.4 / -16.5 / -73.1 %).
     network:
       idle_input_ticks: 10
+      cell_px: 32
     learning:
       epsilon_clock: network_step
       off_counterfactual: true

@@ -6,7 +6,8 @@ For every run of results/twins-final/runs.csv: the Pearson correlation over the 
 2.5 GT intervals if sparser, tsb.tum.speed) and the MTR / TTR in a 1 s sliding window (tsb.plots.sliding_rate, the curves of
 the fig5c / rates_speed plots). Prints one Markdown row per twin: mean over seeds of corr(speed,
 MTR) and corr(speed, TTR) for each variant, plus the mean over twins.
-Usage: /usr/bin/python3 -B results/twins-final/speed_corr.py [--window-s 1.0]
+Usage: /usr/bin/python3 -B results/twins-final/speed_corr.py [--window-s 1.0] [--runs CSV ...]
+       [--variants V ...]   (defaults: this directory's runs.csv, the four headline variants)
 """
 import argparse
 import collections
@@ -23,13 +24,16 @@ from tsb.plots import sliding_rate  # noqa: E402
 
 ap = argparse.ArgumentParser()
 ap.add_argument("--window-s", type=float, default=1.0)
+ap.add_argument("--runs", nargs="+", default=[os.path.join(here, "runs.csv")])
+ap.add_argument("--variants", nargs="+", default=["esvo", "ts-the-sean", "esvo2", "aa-the-sean"])
 a = ap.parse_args()
-variants = ["esvo", "ts-the-sean", "esvo2", "aa-the-sean"]
+variants = a.variants
 corr = collections.defaultdict(list)
-for r in csv.DictReader(open(os.path.join(here, "runs.csv"))):
+rows = [(os.path.dirname(os.path.abspath(f)), r) for f in a.runs for r in csv.DictReader(open(f))]
+for base, r in rows:
     if r["status"] != "ok" or r["variant"] not in variants:
         continue
-    d = os.path.join(here, r["run_dir"])
+    d = os.path.join(base, r["run_dir"])
     dec = np.genfromtxt(os.path.join(d, "decisions.csv"), delimiter=",", names=True)
     gt_t, gt_p, _ = tum.read_tum(os.path.join(d, "groundtruth.txt"))
     t = dec["t"]

@@ -60,6 +60,7 @@ void SeanLearnOptions::Check(const std::string& path) const {
 
 void SeanRewardOptions::Check(const std::string& path) const {
   TSB_CHECK_RANGE(path, norm_rate, 1e-6, 1.0);
+  TSB_CHECK_RANGE(path, ne_norm_rate, 0.0, 1.0);
   TSB_CHECK_GE(path, alpha, 0.0);
   TSB_CHECK_GE(path, lambda_e, 0.0);
   TSB_CHECK_RANGE(path, gamma_map, 0.0, 1.0);

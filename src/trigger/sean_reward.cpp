@@ -27,7 +27,7 @@ double PeekNormE(const SeanRewardOptions& o, const RunningMean& ne, int64_t n_e)
 }  // namespace
 
 SeanMapReward::SeanMapReward(const SeanRewardOptions& options)
-    : o_(options), ne_(options.norm_rate), sgm_(options.norm_rate), bm_(options.norm_rate) {}
+    : o_(options), ne_(options.ne_norm_rate), sgm_(options.norm_rate), bm_(options.norm_rate) {}
 
 double SeanMapReward::NormE(int64_t n_e) {
   const double e = static_cast<double>(n_e);
@@ -86,7 +86,7 @@ double SeanMapReward::OffReward(bool init_phase, int64_t n_e) const {
 }
 
 SeanTrackReward::SeanTrackReward(const SeanRewardOptions& options)
-    : o_(options), ne_(options.norm_rate), it_(options.norm_rate) {}
+    : o_(options), ne_(options.ne_norm_rate), it_(options.norm_rate) {}
 
 double SeanTrackReward::Compute(bool executed, const TickOutcome& out, int64_t n_e) {
   double e = static_cast<double>(n_e);

@@ -169,7 +169,7 @@ void PolicyArgs(benchmark::internal::Benchmark* b) {
     b->Args({346, 260, 1000, 0, edges, 0});
     b->Args({640, 480, 10000, 0, edges, 0});
   }
-  for (int cell : {8, 16}) {
+  for (int cell : {8, 16, 24, 32}) {
     for (int train : {1, 5, 10}) {
       b->Args({240, 180, 6000, cell, 1, train});
       b->Args({346, 260, 5000, cell, 1, train});

@@ -126,6 +126,36 @@ TEST(SeanReward, RunningMeanIsBiasCorrected) {
   EXPECT_NEAR(m.mean(), 4.0, 1e-9);
 }
 
+TEST(SeanReward, RunningMeanWithRateZeroIsTheArithmeticMean) {
+  RunningMean m(0.0);
+  EXPECT_TRUE(m.empty());
+  const double x[] = {10.0, 20.0, 4.0, 6.0};
+  double sum = 0.0;
+  for (int k = 0; k < 4; ++k) {
+    m.Add(x[k]);
+    sum += x[k];
+    EXPECT_DOUBLE_EQ(m.mean(), sum / (k + 1)) << k;
+  }
+}
+
+TEST(SeanReward, NeNormRateKeepsASlowRateChangeInTheOnReward) {
+  // N_e doubles after 500 ticks and stays there (the camera got faster). With a 1 s EMA
+  // (ne_norm_rate 0.01) the normalised N_e returns to ~1 within a few seconds; with the
+  // arithmetic mean (0) it stays above 1, so the ON reward stays higher after the change.
+  auto on_reward_at = [](double rate, int tick) {
+    SeanRewardOptions o;
+    o.ne_norm_rate = rate;
+    SeanTrackReward tr(o);
+    double r = 0.0;
+    for (int k = 0; k <= tick; ++k) r = tr.Compute(true, Track(1.0), k < 500 ? 1000 : 2000);
+    return r;
+  };
+  const double lambda = SeanRewardOptions{}.lambda_e;
+  // reward = 1 (I_track / its mean) + lambda_e * N_e / mean(N_e)
+  EXPECT_NEAR(on_reward_at(0.01, 999), 1.0 + lambda * 1.0, 0.01 * lambda);
+  EXPECT_NEAR(on_reward_at(0.0, 999), 1.0 + lambda * 2000.0 / 1500.0, 1e-3 * lambda);
+}
+
 TEST(SeanReward, NormalisedRewardsAreScaleFree) {
   // Scaling every count by 1000 leaves the normalised rewards unchanged.
   SeanRewardOptions o;  // normalize = true, defaults

@@ -174,6 +174,10 @@ struct SeanRewardOptions {
   static constexpr bool kIsOptions = true;
   bool normalize = true;       ///< scale-free rewards (deviation: the paper uses raw counts)
   double norm_rate = 0.01;     ///< EMA rate of the running means (bias-corrected) [1/observation]
+  /// EMA rate of N_e's running mean [1/observation]; 0 = the arithmetic mean of all ticks so far.
+  /// With 0.01 (1 s) N_e / mean forgets changes of the event rate slower than ~1 s, i.e. most of
+  /// the camera-speed signal (results/sean/tune4); 0 keeps it and stays scale-free.
+  double ne_norm_rate = 0.01;
   double alpha = 1.0;          ///< R_init penalty for not attempting initialisation
   /// lambda_e: weight of N_e. 0.5 makes the N_e swing between ON and OFF (2 lambda_e N_e) equal to
   /// one normalized N_BM / I_track unit at average activity.
@@ -194,6 +198,7 @@ struct SeanRewardOptions {
   void Visit(V& v) {
     v("normalize", normalize);
     v("norm_rate", norm_rate);
+    v("ne_norm_rate", ne_norm_rate);
     v("alpha", alpha);
     v("lambda_e", lambda_e);
     v("gamma_map", gamma_map);

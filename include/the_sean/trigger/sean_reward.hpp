@@ -19,7 +19,8 @@
 ///
 /// Normalisation (deviation, SeanRewardOptions::normalize, default on): N_SGM, N_BM, I_track and
 /// N_e are each divided by their own running mean (bias-corrected EMA, so the first observation
-/// maps to 1), making the rewards O(1), independent of resolution and scene, and alpha, lambda_e,
+/// maps to 1; N_e's with its own rate ne_norm_rate, 0 = mean of all ticks so far), making the
+/// rewards O(1), independent of resolution and scene, and alpha, lambda_e,
 /// R_idle dimensionless. N_BM(t_last) / I_track(t_last) are normalised by the current mean.
 
 #include <cstdint>
@@ -30,11 +31,16 @@
 namespace the_sean {
 
 /// Bias-corrected exponential moving average: m_k = (1 - rho) m_{k-1} + rho x_k,
-/// c_k = 1 - (1 - rho)^k, mean = m_k / c_k.
+/// c_k = 1 - (1 - rho)^k, mean = m_k / c_k. rho = 0: the arithmetic mean (m_k = sum x, c_k = k).
 class RunningMean {
  public:
   explicit RunningMean(double rate) : rate_(rate) {}
   void Add(double x) {
+    if (rate_ == 0.0) {
+      m_ += x;
+      c_ += 1.0;
+      return;
+    }
     m_ = (1.0 - rate_) * m_ + rate_ * x;
     c_ = (1.0 - rate_) * c_ + rate_;
   }
