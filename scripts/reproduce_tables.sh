@@ -95,18 +95,9 @@ if [[ -n $TWINS && $TABLES_ONLY -eq 0 ]]; then
     t0=$(date +%s)
     extra=()
     [[ $QUICK -eq 1 ]] && extra=(--duration "$QDUR")
-    # One twin at a time on --jobs threads, into <preset>.tmp, renamed when complete (interrupt-safe).
-    for preset in "${todo[@]}"; do
-      dir=$TWIN_DIR/$preset
-      rm -rf "$dir.tmp"
-      if nice -n 10 "$BIN" simulate --preset "$preset" --out "$dir.tmp" --threads "$JOBS" "${extra[@]}" \
-           >"$TWIN_DIR/$preset.log" 2>&1 && [[ -f $dir.tmp/twin.yaml ]]; then
-        rm -rf "$dir"; mv "$dir.tmp" "$dir"
-        echo "  twin $preset: $(grep -m1 'simulated in' "$TWIN_DIR/$preset.log" || echo done)"
-      else
-        die "simulating twin $preset failed: $(tail -n 1 "$TWIN_DIR/$preset.log") (log: $TWIN_DIR/$preset.log)"
-      fi
-    done
+    # --jobs twins at a time, one thread each, largest first, via <preset>.tmp (interrupt-safe).
+    bash "$ROOT/scripts/simulate_twins.sh" "$TWIN_DIR" --jobs "$JOBS" --binary "$BIN" \
+      --presets "$(IFS=,; echo "${todo[*]}")" "${extra[@]}" || die "simulating the twins failed (see above)"
     T_SIM=$(( $(date +%s) - t0 ))
   fi
 fi
