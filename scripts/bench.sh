@@ -149,10 +149,10 @@ out.append("\n## Where the time goes (full runs, ms of wall time per sequence se
 top = ["read_events", "event_update", "ts_render", "aa_render", "tracking", "mapping", "initialization",
        "trigger_decide", "trigger_observe"]
 sub = ["event_selection", "block_matching", "depth_refinement", "fusion", "regularization", "sgm_init",
-       "temporal_stereo"]
+       "temporal_stereo", "sean_train"]
 cols = top + sub
 out.append("Top-level stages sum to the run's wall time (minus CSV writing); the mapping sub-stages (right of "
-           "`initialization`) are nested in `mapping`/`initialization`. 1000 ms per sequence s = real time.\n")
+           "`initialization`) are nested in `mapping`/`initialization`, `sean_train` in `trigger_decide`. 1000 ms per sequence s = real time.\n")
 out.append("| twin | method | " + " | ".join(cols) + " |")
 out.append("|---|---|" + "---|" * len(cols))
 st = {}

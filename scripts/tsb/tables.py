@@ -21,10 +21,17 @@ import numpy as np
 from . import catalog, paper
 from .csvio import read_ops, read_rows, read_timing, write_text
 
-# timing.csv stages (top level, not nested in each other) that make up each Table IV module.
-TIMING_STAGES = {"ts": ["ts_render"], "aa": ["aa_render"], "tracking": ["tracking"],
-                 "mapping": ["mapping", "initialization"], "sean_forward": ["trigger_decide"],
-                 "sean_backprop": ["trigger_observe"]}
+# timing.csv stages that make up each Table IV module, with their signs: the SEAN training step
+# runs inside trigger_decide (its sub-stage sean_train in timing.csv), so its time moves
+# from the forward to the back-propagation module. Calls per module: the first stage present in
+# TIMING_CALLS (training steps for SEAN BP; trigger_observe for runs without sean_train).
+TIMING_STAGES = {"ts": [("ts_render", 1)], "aa": [("aa_render", 1)], "tracking": [("tracking", 1)],
+                 "mapping": [("mapping", 1), ("initialization", 1)],
+                 "sean_forward": [("trigger_decide", 1), ("sean_train", -1)],
+                 "sean_backprop": [("trigger_observe", 1), ("sean_train", 1)]}
+TIMING_CALLS = {"ts": ["ts_render"], "aa": ["aa_render"], "tracking": ["tracking"],
+                "mapping": ["mapping", "initialization"], "sean_forward": ["trigger_decide"],
+                "sean_backprop": ["sean_train", "trigger_observe"]}
 TABLE_FILES = {"table1": "table1_accuracy", "table2": "table2_trigger_rates", "table2b": "table2b_event_count",
                "table3": "table3_ablation", "table4": "table4_operations"}
 EVENT_COUNT_PAIRS = [("esvo", "ts-event-count"), ("esvo2", "aa-event-count")]
@@ -454,10 +461,14 @@ def table4_data(runs, variant="aa-the-sean"):
         if os.path.exists(tpath):
             tim = read_timing(tpath)
             for m in mods:
-                for stage in TIMING_STAGES[m]:
+                for stage, sign in TIMING_STAGES[m]:
                     if stage in tim:
-                        time_ms[m] += tim[stage]["total_ms"]
-                        time_calls[m] += tim[stage]["calls"]
+                        time_ms[m] += sign * tim[stage]["total_ms"]
+                calls = [st for st in TIMING_CALLS[m] if st in tim]
+                if m == "mapping":
+                    time_calls[m] += sum(tim[st]["calls"] for st in calls)
+                elif calls:
+                    time_calls[m] += tim[calls[0]]["calls"]
     per_call = {m: (ops_total[m] / ops_calls[m] if ops_calls[m] > 0 else (0.0 if n_ops else math.nan))
                 for m in mods}
     ops_sum = sum(per_call.values()) if n_ops else math.nan
@@ -492,8 +503,9 @@ def table4(runs):
              "this set: OPs per call = total OPs / calls; proportion = share of the per-call sum (as the paper's "
              "SUM, which has no SEAN forward column; ours includes it)." % d["runs"],
              "Time share: share of the modules' wall time in timing.csv (TS = ts_render, AA = aa_render, Tracking "
-             "= tracking, Mapping = mapping + initialization, SEAN fwd = trigger_decide, SEAN BP = "
-             "trigger_observe, which includes reward and replay); event reading and updates are not in the sum.",
+             "= tracking, Mapping = mapping + initialization, SEAN fwd = trigger_decide minus sean_train, SEAN BP = "
+             "sean_train (the training steps, which run inside the decision) + trigger_observe (reward and replay); "
+             "time per call of SEAN BP is per training step); event reading and updates are not in the sum.",
              "\"(paper)\" = THE-SEAN's Table IV as printed."]
     if not d["runs"]:
         notes.insert(0, "**No AA-THE-SEAN run in this set: nothing to count.**")

@@ -73,10 +73,15 @@ std::string OpsCsv(const RunSummary& s) {
                                  {"sean_backprop", &s.ops.sean_backprop, {"trigger_observe"}}};
   double per_call_sum = 0.0, time_sum = 0.0;
   std::vector<double> time_ms;
+  // The SEAN training step runs inside trigger_decide (sub-stage sean_train): it is moved from
+  // the forward row to the back-propagation row.
+  const double train_ms = s.timer.TotalMs("sean_train");
   for (const Row& r : rows) {
     if (r.ops->calls > 0) per_call_sum += r.ops->ops / static_cast<double>(r.ops->calls);
     double t = 0.0;
     for (const char* st : r.stages) t += s.timer.TotalMs(st);
+    if (r.ops == &s.ops.sean_forward) t -= train_ms;
+    if (r.ops == &s.ops.sean_backprop) t += train_ms;
     time_ms.push_back(t);
     time_sum += t;
   }

@@ -39,6 +39,7 @@ RunSummary RunPipeline(const Sequence& seq, const RunOptions& options, const Run
   ctx.seed = control.seed;
   std::unique_ptr<TriggerPolicy> policy = MakeTriggerPolicy(options.trigger, ctx);
   summary.policy = policy->name();
+  const auto* sean = dynamic_cast<const SeanPolicy*>(policy.get());
 
   const int64_t tick_ns = MsToNs(options.scheduler.tick_ms);
   const int64_t window_ns = MsToNs(options.scheduler.active_window_ms);
@@ -83,6 +84,11 @@ RunSummary RunPipeline(const Sequence& seq, const RunOptions& options, const Run
       ScopedStage s(&summary.timer, "trigger_decide");
       rec.decision = policy->Decide(in);
     }
+    if (sean != nullptr) {
+      // The SEAN training steps run inside Decide (they need the transition that this tick's
+      // state completes): a sub-stage of trigger_decide, one sample per step.
+      for (int64_t ns : sean->last_train_ns()) summary.timer.Add("sean_train", ns);
+    }
     rec.estimator = estimator.Tick(t, rec.decision.map, rec.decision.track);
     {
       ScopedStage s(&summary.timer, "trigger_observe");
@@ -108,7 +114,7 @@ RunSummary RunPipeline(const Sequence& seq, const RunOptions& options, const Run
   summary.reinits = estimator.reinitializations();
   summary.trajectory_rect = estimator.trajectory();
   summary.ops = estimator.ops();
-  if (const auto* sean = dynamic_cast<const SeanPolicy*>(policy.get()); sean != nullptr) {
+  if (sean != nullptr) {
     const SeanCostTotals& c = sean->cost();
     summary.ops.sean_forward.calls = c.decisions;
     summary.ops.sean_forward.ops = c.forward_ops;

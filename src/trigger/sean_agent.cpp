@@ -6,6 +6,7 @@
 
 #include "the_sean/trigger/sean_cost.hpp"
 #include "the_sean/util/error.hpp"
+#include "the_sean/util/timer.hpp"
 
 namespace the_sean {
 
@@ -144,8 +145,11 @@ SeanAgentDecision SeanAgent::Decide(std::shared_ptr<const SeanState> state, bool
   pending_has_reward_ = false;
   last_loss_ = kNaN;
   last_train_ops_ = 0.0;
+  last_train_ns_ = 0;
   if (replay_.size() >= static_cast<std::size_t>(learn_.learn_start) && decisions_ % learn_.train_every_ticks == 0) {
+    const int64_t t0 = WallNs();
     last_loss_ = TrainStep();
+    last_train_ns_ = WallNs() - t0;
   }
 
   online_->Evaluate(*state, &eval_, &trace_scratch_);

@@ -45,6 +45,8 @@ void SeanPolicy::Account(const SeanAgent& a) {
   if (!std::isnan(a.last_loss())) {
     ++cost_.train_steps;
     cost_.train_ops += a.last_train_ops();
+    cost_.train_ns += a.last_train_ns();
+    last_train_ns_.push_back(a.last_train_ns());
   }
 }
 
@@ -87,6 +89,7 @@ void SeanPolicy::Learn(Slot* slot, double r, bool executed, double r_off, AgentL
 TriggerDecision SeanPolicy::Decide(const TickInput& in) {
   TriggerDecision d = fixed_.Decide(in);
   map_.tick = track_.tick = -1;
+  last_train_ns_.clear();
   if (map_.agent) d.map = false;
   if (track_.agent) d.track = false;
   if (!map_.agent && !track_.agent) return d;

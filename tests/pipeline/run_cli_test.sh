@@ -10,6 +10,10 @@
 #                                            every tracking start): APE below the plain run's and
 #                                            below 1 cm; the oracle is named in config.yaml; a bad
 #                                            --oracle value exits 2 naming the allowed values
+#   run_cli_test.sh BIN SCRATCH sean_timing  ts-the-sean: the SEAN training steps are timed as
+#                                            timing.csv's sub-stage sean_train of trigger_decide (one
+#                                            sample per training step) and ops.csv moves their time
+#                                            from sean_forward to sean_backprop
 # The twin: 1 s of the demo preset (rpg_box, 240x180), clean sensor, contrast 0.4 instead of 0.2
 # (half the events, to keep the test short). Bounds (loose but meaningful, not tuned to the
 # result): after the SGM initialisation ESVO must track the whole second without loss
@@ -140,6 +144,35 @@ EOF
     [[ $rc -eq 2 ]] || fail "--oracle everything: exit $rc, expected 2"
     [[ $msg == *"none,map-poses,track-init,both"* ]] || fail "--oracle everything: message does not list the values: $msg"
     [[ ! -e $SCRATCH/oracle_bad ]] || fail "--oracle everything created its output directory"
+    ;;
+  sean_timing)
+    [[ -f $TWIN/twin.yaml ]] || fail "no twin (fixture pipeline_twin did not run)"
+    R=$SCRATCH/sean
+    "$BIN" run "$TWIN" --method ts-the-sean --seed 3 --quiet --out "$R" > "$SCRATCH/sean.log" 2>&1 \
+      || { cat "$SCRATCH/sean.log" >&2; fail "run ts-the-sean"; }
+    /usr/bin/python3 - "$R" <<'EOF'
+import csv, os, sys
+r = sys.argv[1]
+tim = {t["stage"]: t for t in csv.DictReader(open(os.path.join(r, "timing.csv")))}
+ops = {o["module"]: o for o in csv.DictReader(open(os.path.join(r, "ops.csv")))}
+err = []
+steps = int(ops["sean_backprop"]["calls"])
+train = decide = 0.0
+if steps <= 0:
+    err.append("no SEAN training step in 1 s (ops.csv sean_backprop calls %d)" % steps)
+if "sean_train" not in tim or int(tim["sean_train"]["calls"]) != steps:
+    err.append("timing.csv sean_train calls %s, training steps %d" % (tim.get("sean_train", {}).get("calls"), steps))
+else:
+    train, decide, observe = (float(tim[k]["total_ms"]) for k in ("sean_train", "trigger_decide", "trigger_observe"))
+    if not 0.0 < train <= decide:
+        err.append("sean_train %.3f ms not in (0, trigger_decide %.3f ms]" % (train, decide))
+    fwd, bp = float(ops["sean_forward"]["time_ms"]), float(ops["sean_backprop"]["time_ms"])
+    if abs(fwd - (decide - train)) > 0.01 or abs(bp - (observe + train)) > 0.01:
+        err.append("ops.csv SEAN times %.3f / %.3f ms, expected %.3f / %.3f" % (fwd, bp, decide - train, observe + train))
+if err:
+    sys.exit("FAIL: " + "; ".join(err))
+print("ok: %d training steps, %.1f ms of %.1f ms in trigger_decide" % (steps, train, decide))
+EOF
     ;;
   *) fail "unknown mode $MODE" ;;
 esac

@@ -28,8 +28,11 @@ FILES = ["table1_accuracy", "table2_trigger_rates", "table2b_event_count", "tabl
 DATASET = {"rpg": "RPG", "mvsec": "MVSEC", "dsec": "DSEC"}
 ABLATION = {("×", "×"): "aa-the-sean-sean-none", ("✓", "×"): "aa-the-sean-sean-map",
             ("×", "✓"): "aa-the-sean-sean-track", ("✓", "✓"): "aa-the-sean"}
-STAGES = {"TS": ["ts_render"], "AA": ["aa_render"], "Tracking": ["tracking"], "Mapping": ["mapping", "initialization"],
-          "SEAN fwd": ["trigger_decide"], "SEAN BP": ["trigger_observe"]}
+# timing.csv stages and signs per Table IV module: the SEAN training step (sean_train) runs inside
+# trigger_decide and belongs to SEAN BP.
+STAGES = {"TS": [("ts_render", 1)], "AA": [("aa_render", 1)], "Tracking": [("tracking", 1)],
+          "Mapping": [("mapping", 1), ("initialization", 1)],
+          "SEAN fwd": [("trigger_decide", 1), ("sean_train", -1)], "SEAN BP": [("trigger_observe", 1), ("sean_train", 1)]}
 
 failures = []
 
@@ -307,8 +310,9 @@ def main():
             continue
         for t in csv.DictReader(open(tp)):
             for k, st in STAGES.items():
-                if t["stage"] in st:
-                    tot[k] += float(t["total_ms"])
+                for stage, sign in st:
+                    if t["stage"] == stage:
+                        tot[k] += sign * float(t["total_ms"])
     s = sum(tot.values())
     tr = rowmap.get("Time share (ours, measured)")
     if tr is None:

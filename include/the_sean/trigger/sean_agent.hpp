@@ -121,6 +121,8 @@ class SeanAgent {
   /// Analytic OPs (sean_cost.hpp) of the last Decide's forward pass and training step.
   double last_forward_ops() const { return last_forward_ops_; }
   double last_train_ops() const { return last_train_ops_; }
+  /// Wall time of the training step of the last Decide [ns] (0 if none; never affects results).
+  int64_t last_train_ns() const { return last_train_ns_; }
   /// Reuse, in a training step, the forward pass a decision computed on the same state under the
   /// same parameters (no input-gain learning): bit-identical to re-evaluating, on by default; off
   /// only for the test that checks exactly that.
@@ -158,6 +160,7 @@ class SeanAgent {
   int64_t network_steps_ = 0;
   double last_loss_;
   double last_forward_ops_ = 0.0, last_train_ops_ = 0.0;
+  int64_t last_train_ns_ = 0;
   // pending transition
   std::shared_ptr<const SeanState> pending_s_;
   int pending_action_ = 0;

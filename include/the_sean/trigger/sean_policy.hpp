@@ -17,6 +17,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "the_sean/trigger/policies.hpp"
 #include "the_sean/trigger/sean_agent.hpp"
@@ -30,6 +31,7 @@ struct SeanCostTotals {
   int64_t train_steps = 0;     ///< training steps
   double forward_ops = 0.0;    ///< sum over decisions
   double train_ops = 0.0;      ///< sum over training steps
+  int64_t train_ns = 0;        ///< wall time of the training steps, which run inside Decide [ns]
 };
 
 class SeanPolicy : public TriggerPolicy {
@@ -43,6 +45,8 @@ class SeanPolicy : public TriggerPolicy {
   const SeanAgent* map_agent() const { return map_.agent.get(); }
   const SeanAgent* track_agent() const { return track_.agent.get(); }
   const SeanCostTotals& cost() const { return cost_; }
+  /// Wall time [ns] of each training step of the last Decide (0-2 entries, one per agent that trained).
+  const std::vector<int64_t>& last_train_ns() const { return last_train_ns_; }
 
  private:
   /// One agent with its bookkeeping between Decide and Observe.
@@ -76,6 +80,7 @@ class SeanPolicy : public TriggerPolicy {
   SeanMapReward map_reward_;
   SeanTrackReward track_reward_;
   SeanCostTotals cost_;
+  std::vector<int64_t> last_train_ns_;
   int steps_ = 0;
   bool map_init_phase_ = false;  // the mapping decision awaiting Observe was an initialisation attempt
   bool was_initialized_ = false;

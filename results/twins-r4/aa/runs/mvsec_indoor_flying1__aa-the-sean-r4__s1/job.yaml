@@ -1,0 +1,26 @@
+id: mvsec_indoor_flying1__aa-the-sean-r4__s1
+sequence: mvsec_indoor_flying1
+variant: aa-the-sean-r4
+method: aa-the-sean
+sean: null
+seed: 1
+params: {}
+threads: 1
+dataset: mvsec
+paper_name: indoor1
+sequence_path: /work/tw/full/mvsec_indoor_flying1
+gt: /work/tw/full/mvsec_indoor_flying1/groundtruth.txt
+command:
+- /work/bin_r4b/the_sean_bench
+- run
+- /work/tw/full/mvsec_indoor_flying1
+- --method
+- aa-the-sean
+- --out
+- /work/main/results/twins-r4/aa/runs/mvsec_indoor_flying1__aa-the-sean-r4__s1
+- --seed
+- '1'
+- --threads
+- '1'
+- --quiet
+index: 14

@@ -1,0 +1,26 @@
+id: rpg_box__aa-the-sean-r4__s0
+sequence: rpg_box
+variant: aa-the-sean-r4
+method: aa-the-sean
+sean: null
+seed: 0
+params: {}
+threads: 1
+dataset: rpg
+paper_name: box
+sequence_path: /work/tw/full/rpg_box
+gt: /work/tw/full/rpg_box/groundtruth.txt
+command:
+- /work/bin_r4b/the_sean_bench
+- run
+- /work/tw/full/rpg_box
+- --method
+- aa-the-sean
+- --out
+- /work/main/results/twins-r4/aa/runs/rpg_box__aa-the-sean-r4__s0
+- --seed
+- '0'
+- --threads
+- '1'
+- --quiet
+index: 1
