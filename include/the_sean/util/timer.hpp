@@ -29,8 +29,14 @@ struct StageStats {
   double max_ms = 0.0;
 };
 
+/// Fixed memory per stage, whatever the number of calls (streaming runs): calls, total and max are
+/// exact; p50/p90/p99 come from a log histogram with kBucketsPerOctave buckets per factor 2, i.e.
+/// within a factor 2^(1/32) (2.2 %) of the exact sample percentile (rank round(q (n - 1)) of the
+/// sorted samples), clamped to [min, max].
 class StageTimer {
  public:
+  static constexpr int kBucketsPerOctave = 32;
+  static constexpr int kOctaves = 44;  ///< 1 ns .. 2^44 ns (4.9 h); longer durations land in the last bucket
   void Add(const std::string& stage, int64_t duration_ns);
   /// Per-stage statistics in the order stages were first seen.
   std::vector<StageStats> Summary() const;
@@ -39,8 +45,15 @@ class StageTimer {
   std::string ToCsv() const;
 
  private:
+  struct Stage {
+    int64_t calls = 0, total_ns = 0, min_ns = 0, max_ns = 0;
+    std::vector<int64_t> counts;  // kBucketsPerOctave * kOctaves + 1 buckets (bucket 0: <= 1 ns)
+  };
+  static int Bucket(int64_t ns);
+  static double BucketValueNs(int b);  // geometric centre of bucket b
+  static double PercentileNs(const Stage& s, double q);
   std::vector<std::string> order_;
-  std::map<std::string, std::vector<int64_t>> samples_;
+  std::map<std::string, Stage> stages_;
 };
 
 /// RAII: adds the scope's duration to `timer` under `stage` (no-op if timer is null).
