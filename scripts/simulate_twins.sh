@@ -57,7 +57,7 @@ mapfile -t TODO < <(for p in "${WANT[@]}"; do
 if [[ ${#TODO[@]} -eq 0 ]]; then echo "simulate_twins: all ${#WANT[@]} twin(s) already in $DIR"; exit 0; fi
 echo "simulate_twins: ${#TODO[@]} twin(s) into $DIR, $JOBS at a time: ${TODO[*]}"
 
-one() {  # one twin: DIR/<p>.tmp -> DIR/<p>; prints "<p> ok|FAILED wall_s"
+one() {  # one twin: DIR/<p>.tmp -> DIR/<p>; appends its wall time to DIR/times.txt
   local p=$1 t0 rc=0
   t0=$(date +%s.%N)
   rm -rf "$DIR/$p.tmp"

@@ -11,35 +11,18 @@ run_dir is rewritten relative to this folder, so `scripts/sweep.py tables|plots 
 read every run's ops.csv / timing.csv / decisions.csv where it is.
 Usage: /usr/bin/python3 -B results/twins-final/combine.py
 """
-import csv
 import os
+import sys
 
 here = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(here, "..", "..", "scripts"))
+from tsb.merge import combine  # noqa: E402
+
 sources = [("../twins-full-head", {"esvo": "esvo", "esvo2": "esvo2"}),
            ("../twins-full-cd", {"esvo": "esvo", "esvo2": "esvo2"}),
            ("ts", {"ts-the-sean-final": "ts-the-sean"}),
            ("aa", {"aa-the-sean-final": "aa-the-sean"}),
            ("ablation", {"aa-the-sean-sean-map": "aa-the-sean-sean-map",
                          "aa-the-sean-sean-track": "aa-the-sean-sean-track"})]
-rows, header = [], None
-for sub, rename in sources:
-    with open(os.path.join(here, sub, "runs.csv")) as f:
-        r = csv.DictReader(f)
-        header = header or r.fieldnames
-        for row in r:
-            if row["variant"] not in rename:
-                continue
-            row = dict(row)
-            row["variant"] = rename[row["variant"]]
-            row["run_dir"] = os.path.join(sub, row["run_dir"])
-            row["job_id"] = "%s__%s__s%s" % (row["sequence"], row["variant"], row["seed"])
-            rows.append(row)
-            if row["variant"] == "esvo2":
-                alias = dict(row, variant="aa-the-sean-sean-none", method="aa-the-sean", sean="none")
-                alias["job_id"] = "%s__%s__s%s" % (row["sequence"], alias["variant"], row["seed"])
-                rows.append(alias)
-with open(os.path.join(here, "runs.csv"), "w", newline="") as f:
-    w = csv.DictWriter(f, fieldnames=header)
-    w.writeheader()
-    w.writerows(rows)
-print("%d rows -> %s" % (len(rows), os.path.join(here, "runs.csv")))
+n = combine(here, sources)
+print("%d rows -> %s" % (n, os.path.join(here, "runs.csv")))

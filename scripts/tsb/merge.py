@@ -6,6 +6,7 @@ and `params` come from job.yaml (metrics.csv's sequence/method are kept as run_s
 run_method: an ablation run of aa-the-sean reports method aa-the-sean).
 """
 
+import csv
 import os
 
 import yaml
@@ -72,3 +73,35 @@ def merge(out_dir, runs_csv=None):
     rows = collect(os.path.join(out_dir, "runs"), os.path.dirname(os.path.abspath(runs_csv)))
     write_rows(runs_csv, RUNS_COLUMNS, rows)
     return rows
+
+
+def combine(here, sources, out="runs.csv"):
+    """Rows of several runs.csv into HERE/OUT: sources = [(subfolder, {variant: new name}), ...].
+
+    Keeps only the listed variants, renames them, rewrites run_dir relative to HERE and job_id to
+    <sequence>__<variant>__s<seed>; every esvo2 row is also written as aa-the-sean-sean-none
+    (`--method aa-the-sean --sean none` gives a trajectory byte-identical to esvo2's). Returns the
+    number of rows written.
+    """
+    rows, header = [], None
+    for sub, rename in sources:
+        with open(os.path.join(here, sub, "runs.csv")) as f:
+            r = csv.DictReader(f)
+            header = header or r.fieldnames
+            for row in r:
+                if row["variant"] not in rename:
+                    continue
+                row = dict(row)
+                row["variant"] = rename[row["variant"]]
+                row["run_dir"] = os.path.join(sub, row["run_dir"])
+                row["job_id"] = "%s__%s__s%s" % (row["sequence"], row["variant"], row["seed"])
+                rows.append(row)
+                if row["variant"] == "esvo2":
+                    alias = dict(row, variant="aa-the-sean-sean-none", method="aa-the-sean", sean="none")
+                    alias["job_id"] = "%s__%s__s%s" % (row["sequence"], alias["variant"], row["seed"])
+                    rows.append(alias)
+    with open(os.path.join(here, out), "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=header)
+        w.writeheader()
+        w.writerows(rows)
+    return len(rows)

@@ -23,15 +23,16 @@ from .csvio import read_ops, read_rows, read_timing, write_text
 
 # timing.csv stages that make up each Table IV module, with their signs: the SEAN training step
 # runs inside trigger_decide (its sub-stage sean_train in timing.csv), so its time moves
-# from the forward to the back-propagation module. Calls per module: the first stage present in
-# TIMING_CALLS (training steps for SEAN BP; trigger_observe for runs without sean_train).
+# from the forward to the back-propagation module. Calls per module: the calls of the first stage
+# group in TIMING_CALLS with a stage present (SEAN BP: the training steps; trigger_observe for runs
+# without sean_train).
 TIMING_STAGES = {"ts": [("ts_render", 1)], "aa": [("aa_render", 1)], "tracking": [("tracking", 1)],
                  "mapping": [("mapping", 1), ("initialization", 1)],
                  "sean_forward": [("trigger_decide", 1), ("sean_train", -1)],
                  "sean_backprop": [("trigger_observe", 1), ("sean_train", 1)]}
-TIMING_CALLS = {"ts": ["ts_render"], "aa": ["aa_render"], "tracking": ["tracking"],
-                "mapping": ["mapping", "initialization"], "sean_forward": ["trigger_decide"],
-                "sean_backprop": ["sean_train", "trigger_observe"]}
+TIMING_CALLS = {"ts": [["ts_render"]], "aa": [["aa_render"]], "tracking": [["tracking"]],
+                "mapping": [["mapping", "initialization"]], "sean_forward": [["trigger_decide"]],
+                "sean_backprop": [["sean_train"], ["trigger_observe"]]}
 TABLE_FILES = {"table1": "table1_accuracy", "table2": "table2_trigger_rates", "table2b": "table2b_event_count",
                "table3": "table3_ablation", "table4": "table4_operations"}
 EVENT_COUNT_PAIRS = [("esvo", "ts-event-count"), ("esvo2", "aa-event-count")]
@@ -464,11 +465,11 @@ def table4_data(runs, variant="aa-the-sean"):
                 for stage, sign in TIMING_STAGES[m]:
                     if stage in tim:
                         time_ms[m] += sign * tim[stage]["total_ms"]
-                calls = [st for st in TIMING_CALLS[m] if st in tim]
-                if m == "mapping":
-                    time_calls[m] += sum(tim[st]["calls"] for st in calls)
-                elif calls:
-                    time_calls[m] += tim[calls[0]]["calls"]
+                for group in TIMING_CALLS[m]:
+                    present = [st for st in group if st in tim]
+                    if present:
+                        time_calls[m] += sum(tim[st]["calls"] for st in present)
+                        break
     per_call = {m: (ops_total[m] / ops_calls[m] if ops_calls[m] > 0 else (0.0 if n_ops else math.nan))
                 for m in mods}
     ops_sum = sum(per_call.values()) if n_ops else math.nan

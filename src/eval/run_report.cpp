@@ -60,28 +60,29 @@ std::string MetricsCsvRow(const RunMetrics& m) {
 }
 
 std::string OpsCsv(const RunSummary& s) {
+  struct Stage {
+    const char* name;
+    double sign;
+  };
   struct Row {
     const char* module;
     const ModuleOps* ops;
-    std::vector<const char*> stages;
+    std::vector<Stage> stages;
   };
-  const std::vector<Row> rows = {{"ts", &s.ops.ts, {"ts_render"}},
-                                 {"aa", &s.ops.aa, {"aa_render"}},
-                                 {"tracking", &s.ops.tracking, {"tracking"}},
-                                 {"mapping", &s.ops.mapping, {"mapping", "initialization"}},
-                                 {"sean_forward", &s.ops.sean_forward, {"trigger_decide"}},
-                                 {"sean_backprop", &s.ops.sean_backprop, {"trigger_observe"}}};
+  // The SEAN training steps run inside trigger_decide (its sub-stage sean_train), so their time
+  // moves from the forward row to the back-propagation row.
+  const std::vector<Row> rows = {{"ts", &s.ops.ts, {{"ts_render", 1}}},
+                                 {"aa", &s.ops.aa, {{"aa_render", 1}}},
+                                 {"tracking", &s.ops.tracking, {{"tracking", 1}}},
+                                 {"mapping", &s.ops.mapping, {{"mapping", 1}, {"initialization", 1}}},
+                                 {"sean_forward", &s.ops.sean_forward, {{"trigger_decide", 1}, {"sean_train", -1}}},
+                                 {"sean_backprop", &s.ops.sean_backprop, {{"trigger_observe", 1}, {"sean_train", 1}}}};
   double per_call_sum = 0.0, time_sum = 0.0;
   std::vector<double> time_ms;
-  // The SEAN training step runs inside trigger_decide (sub-stage sean_train): it is moved from
-  // the forward row to the back-propagation row.
-  const double train_ms = s.timer.TotalMs("sean_train");
   for (const Row& r : rows) {
     if (r.ops->calls > 0) per_call_sum += r.ops->ops / static_cast<double>(r.ops->calls);
     double t = 0.0;
-    for (const char* st : r.stages) t += s.timer.TotalMs(st);
-    if (r.ops == &s.ops.sean_forward) t -= train_ms;
-    if (r.ops == &s.ops.sean_backprop) t += train_ms;
+    for (const Stage& st : r.stages) t += st.sign * s.timer.TotalMs(st.name);
     time_ms.push_back(t);
     time_sum += t;
   }

@@ -45,7 +45,6 @@ void SeanPolicy::Account(const SeanAgent& a) {
   if (!std::isnan(a.last_loss())) {
     ++cost_.train_steps;
     cost_.train_ops += a.last_train_ops();
-    cost_.train_ns += a.last_train_ns();
     last_train_ns_.push_back(a.last_train_ns());
   }
 }

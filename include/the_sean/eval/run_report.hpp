@@ -38,7 +38,8 @@ RunMetrics ComputeRunMetrics(const std::string& sequence, const std::string& met
 /// time_share_pct. ops_share_pct = share of the per-call sum (as the paper's "Proportion");
 /// time_ms = wall time of the module's top-level stages in timing.csv (ts_render, aa_render,
 /// tracking, mapping + initialization, trigger_decide - sean_train, trigger_observe + sean_train;
-/// the SEAN training step runs inside trigger_decide) and time_share_pct its share of their sum. OP definitions: pipeline/ops_count.hpp and trigger/sean_cost.hpp.
+/// the SEAN training step runs inside trigger_decide) and time_share_pct its share of their sum.
+/// OP definitions: pipeline/ops_count.hpp and trigger/sean_cost.hpp.
 std::string OpsCsv(const RunSummary& summary);
 
 std::string MetricsCsvHeader();

@@ -31,7 +31,6 @@ struct SeanCostTotals {
   int64_t train_steps = 0;     ///< training steps
   double forward_ops = 0.0;    ///< sum over decisions
   double train_ops = 0.0;      ///< sum over training steps
-  int64_t train_ns = 0;        ///< wall time of the training steps, which run inside Decide [ns]
 };
 
 class SeanPolicy : public TriggerPolicy {
