@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "the_sean/eval/map_export.hpp"
 #include "the_sean/eval/run_report.hpp"
 #include "the_sean/events/sequence.hpp"
 #include "the_sean/events/sim/twin.hpp"
@@ -30,6 +31,8 @@ CommandFn AddRunCommand(CLI::App& app) {
     uint64_t seed = 0;
     int threads = 1;
     bool quiet = false;
+    bool save_maps = false;
+    int maps_every = 1;
   };
   auto a = std::make_shared<Args>();
   CLI::App* sub = app.add_subcommand("run", "run stereo event VO on a sequence (DSEC, MVSEC, RPG text or a twin)");
@@ -53,6 +56,10 @@ CommandFn AddRunCommand(CLI::App& app) {
   sub->add_option("--seed", a->seed, "seed of every random choice (sampling, exploration)")->capture_default_str();
   sub->add_option("--threads", a->threads, "worker threads (results do not depend on it)")->capture_default_str();
   sub->add_flag("--quiet", a->quiet, "no progress output");
+  sub->add_flag("--save-maps", a->save_maps,
+                "write each new tracking reference map as a PLY point cloud (world frame) to OUT/maps/, indexed by maps.csv");
+  sub->add_option("--maps-every", a->maps_every, "with --save-maps: write every N-th map only (1 = all)")
+      ->capture_default_str();
   sub->add_option("--oracle", a->oracle,
                   "diagnostic: ground-truth poses (the twin's exact motion, else --gt) for mapping (map-poses), as "
                   "every tracking solve's start (track-init), or both; isolates tracking from map errors")
@@ -61,6 +68,7 @@ CommandFn AddRunCommand(CLI::App& app) {
   return [a]() {
     if (a->quiet) SetLogLevel(LogLevel::kQuiet);
     TSB_ENSURE(a->threads >= 1, UsageError, "--threads must be >= 1, got {}", a->threads);
+    TSB_ENSURE(a->maps_every >= 1, UsageError, "--maps-every must be >= 1, got {}", a->maps_every);
     OpenOptions open;
     open.format = EnumFromString<DatasetFormat, UsageError>(a->format, DatasetFormatNames(), "--format");
     open.calib = a->calib;
@@ -134,8 +142,14 @@ CommandFn AddRunCommand(CLI::App& app) {
                         OptionsToYaml(cfg.options));
     DecisionsCsvWriter decisions(JoinPath(a->out, "decisions.csv"));
     control.on_tick = [&decisions](const TickRecord& r) { decisions.Write(r); };
+    std::unique_ptr<MapExporter> maps;
+    if (a->save_maps) {
+      maps = std::make_unique<MapExporter>(JoinPath(a->out, "maps"), a->maps_every);
+      control.on_map = [&maps](const ReferenceMap& m) { maps->Add(m); };
+    }
     const RunSummary summary = RunPipeline(seq, cfg.options, control);
     decisions.Commit();
+    if (maps) maps->Commit();
 
     const RunMetrics m = ComputeRunMetrics(seq_name, cfg.options.method, summary, seq.gt, ApeOptions{});
     WriteTum(JoinPath(a->out, "trajectory.txt"), summary.trajectory_left);
@@ -158,6 +172,10 @@ CommandFn AddRunCommand(CLI::App& app) {
                   m.ape_std_cm);
     } else {
       std::printf("  APE: n/a (%s)\n", seq.gt ? "too few associated poses" : "no ground truth");
+    }
+    if (maps) {
+      std::printf("  maps: %lld of %lld written to %s\n", static_cast<long long>(maps->written()),
+                  static_cast<long long>(maps->seen()), JoinPath(a->out, "maps").c_str());
     }
     std::printf("  results in %s\n", a->out.c_str());
     return 0;

@@ -97,21 +97,7 @@ std::string OpsCsv(const RunSummary& s) {
   return out;
 }
 
-DecisionsCsvWriter::DecisionsCsvWriter(const std::string& path) : path_(path) {
-  const std::filesystem::path p(path);
-  if (p.has_parent_path()) MakeDirs(p.parent_path().string());
-  tmp_ = fmt::format("{}.tmp.{}", path, ::getpid());
-  f_ = std::fopen(tmp_.c_str(), "w");
-  if (f_ == nullptr) TSB_THROW(IoError, "cannot write '{}'", path);
-  std::fprintf(f_, "%s\n", Header().c_str());
-}
-
-DecisionsCsvWriter::~DecisionsCsvWriter() {
-  if (f_ != nullptr) {
-    std::fclose(f_);
-    std::remove(tmp_.c_str());
-  }
-}
+DecisionsCsvWriter::DecisionsCsvWriter(const std::string& path) : out_(path) { out_.Write(Header() + "\n"); }
 
 std::string DecisionsCsvWriter::Header() {
   return "t,events,n_e,initialized,a_track,a_map,tracked,mapped,reinit,i_track,n_sgm,n_bm,n_fused,map_size,"
@@ -131,21 +117,7 @@ void DecisionsCsvWriter::Write(const TickRecord& r) {
       Num(d.map_agent.q_on, 6), Num(d.map_agent.q_off, 6), Num(d.track_agent.q_on, 6), Num(d.track_agent.q_off, 6),
       Num(d.map_agent.epsilon, 4), Num(d.track_agent.epsilon, 4), Num(l.map_agent.reward, 6),
       Num(l.track_agent.reward, 6), Num(l.map_agent.loss, 6), Num(l.track_agent.loss, 6));
-  if (std::fputs(line.c_str(), f_) < 0) TSB_THROW(IoError, "cannot write '{}' (disk full?)", path_);
-}
-
-void DecisionsCsvWriter::Commit() {
-  if (f_ == nullptr) return;
-  const bool ok = std::fflush(f_) == 0;
-  std::fclose(f_);
-  f_ = nullptr;
-  if (!ok) {
-    std::remove(tmp_.c_str());
-    TSB_THROW(IoError, "cannot write '{}' (disk full?)", path_);
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp_, path_, ec);
-  if (ec) TSB_THROW(IoError, "cannot write '{}': {}", path_, ec.message());
+  out_.Write(line);
 }
 
 }  // namespace the_sean

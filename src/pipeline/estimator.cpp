@@ -170,6 +170,7 @@ EstimatorTick Estimator::Tick(int64_t t_ns, bool map, bool track) {
         if (oracle_aligned_) T_world_gtworld_ = T_world_anchor_ * T_gtworld_init.inverse();
         t_cur_ns_ = t_ns;
         tracker_->SetReference(*ref);
+        tick.reference_changed = true;
         if (trajectory_.empty() || t_ns > trajectory_.t_end_ns()) trajectory_.Push(t_ns, T_world_cur_);
       } else if (tick.mapping.success) {
         tick.outcome.init_success = false;
@@ -225,6 +226,7 @@ EstimatorTick Estimator::Tick(int64_t t_ns, bool map, bool track) {
         return tick;
       }
       tracker_->SetReference(ref);
+      tick.reference_changed = true;
     }
   }
   tick.initialized_after = initialized_;

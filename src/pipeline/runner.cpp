@@ -101,6 +101,9 @@ RunSummary RunPipeline(const Sequence& seq, const RunOptions& options, const Run
     summary.init_attempts += rec.estimator.outcome.initializing ? 1 : 0;
     summary.t_end_ns = t;
     if (control.on_tick) control.on_tick(rec);
+    if (control.on_map && rec.estimator.reference_changed && estimator.reference_map() != nullptr) {
+      control.on_map(*estimator.reference_map());
+    }
     if (control.progress) {
       const double seq_s = NsToSec(t - t0);
       const double wall_s = (WallNs() - wall0) * 1e-9;

@@ -23,26 +23,50 @@ void MakeDirs(const std::string& dir) {
   if (ec && !fs::is_directory(dir)) TSB_THROW(IoError, "cannot create directory '{}': {}", dir, ec.message());
 }
 
-void WriteFileAtomic(const std::string& path, const std::string& content) {
+namespace {
+std::string TempPathFor(const std::string& path) {
+  return fmt::format("{}.tmp.{}.{:x}", path, ::getpid(), Mix64(static_cast<uint64_t>(WallNs())) & 0xffffff);
+}
+}  // namespace
+
+AtomicFileWriter::AtomicFileWriter(const std::string& path) : path_(path), tmp_(TempPathFor(path)) {
   const fs::path p(path);
   if (p.has_parent_path()) MakeDirs(p.parent_path().string());
-  const std::string tmp = fmt::format("{}.tmp.{}.{:x}", path, ::getpid(), Mix64(static_cast<uint64_t>(WallNs())) & 0xffffff);
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) TSB_THROW(IoError, "cannot write '{}'", path);
-    out.write(content.data(), static_cast<std::streamsize>(content.size()));
-    out.flush();
-    if (!out) {
-      std::remove(tmp.c_str());
-      TSB_THROW(IoError, "cannot write '{}' (disk full?)", path);
-    }
+  f_ = std::fopen(tmp_.c_str(), "wb");
+  if (f_ == nullptr) TSB_THROW(IoError, "cannot write '{}'", path);
+}
+
+AtomicFileWriter::~AtomicFileWriter() {
+  if (f_ != nullptr) {
+    std::fclose(f_);
+    std::remove(tmp_.c_str());
   }
+}
+
+void AtomicFileWriter::Write(std::string_view bytes) {
+  TSB_ENSURE(f_ != nullptr, IoError, "'{}' was already committed", path_);
+  if (!bytes.empty() && std::fwrite(bytes.data(), 1, bytes.size(), f_) != bytes.size()) {
+    TSB_THROW(IoError, "cannot write '{}' (disk full?)", path_);
+  }
+}
+
+void AtomicFileWriter::Commit() {
+  if (f_ == nullptr) return;
+  const bool ok = std::fflush(f_) == 0;
+  std::fclose(f_);
+  f_ = nullptr;
   std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    TSB_THROW(IoError, "cannot write '{}': {}", path, ec.message());
+  if (ok) fs::rename(tmp_, path_, ec);
+  if (!ok || ec) {
+    std::remove(tmp_.c_str());
+    TSB_THROW(IoError, "cannot write '{}'{}", path_, ok ? ": " + ec.message() : " (disk full?)");
   }
+}
+
+void WriteFileAtomic(const std::string& path, const std::string& content) {
+  AtomicFileWriter out(path);
+  out.Write(content);
+  out.Commit();
 }
 
 std::string ReadFile(const std::string& path) {

@@ -14,6 +14,10 @@
 #                                            timing.csv's sub-stage sean_train of trigger_decide (one
 #                                            sample per training step) and ops.csv moves their time
 #                                            from sean_forward to sean_backprop
+#   run_cli_test.sh BIN SCRATCH maps         --save-maps --maps-every 2: maps.csv lists references
+#                                            0, 2, 4, ... (>= 3 of them), each PLY exists with the listed
+#                                            vertex count and size; --maps-every 0 exits 2 (ground-truth
+#                                            check of the clouds: tests/eval/map_export_test.cpp)
 # The twin: 1 s of the demo preset (rpg_box, 240x180), clean sensor, contrast 0.4 instead of 0.2
 # (half the events, to keep the test short). Bounds (loose but meaningful, not tuned to the
 # result): after the SGM initialisation ESVO must track the whole second without loss
@@ -173,6 +177,41 @@ if err:
     sys.exit("FAIL: " + "; ".join(err))
 print("ok: %d training steps, %.1f ms of %.1f ms in trigger_decide" % (steps, train, decide))
 EOF
+    ;;
+  maps)
+    [[ -f $TWIN/twin.yaml ]] || fail "no twin (fixture pipeline_twin did not run)"
+    R=$SCRATCH/maps
+    "$BIN" run "$TWIN" --method esvo --seed 7 --quiet --save-maps --maps-every 2 --out "$R" > "$SCRATCH/maps.log" 2>&1 \
+      || { cat "$SCRATCH/maps.log" >&2; fail "run --save-maps"; }
+    grep -q "maps: .* written to" "$SCRATCH/maps.log" || fail "summary does not report the maps"
+    /usr/bin/python3 - "$R" <<'EOF'
+import csv, os, sys
+r = sys.argv[1]
+rows = list(csv.DictReader(open(os.path.join(r, "maps", "maps.csv"))))
+err = []
+if len(rows) < 3:
+    err.append("only %d maps exported" % len(rows))
+for k, row in enumerate(rows):
+    if int(row["index"]) != 2 * k:
+        err.append("row %d has index %s, expected %d" % (k, row["index"], 2 * k))
+    p = os.path.join(r, "maps", row["file"])
+    if not os.path.isfile(p):
+        err.append("missing " + row["file"]); continue
+    head = open(p, "rb").read(400).split(b"end_header\n")[0].decode()
+    n = [l for l in head.splitlines() if l.startswith("element vertex ")]
+    if not n or int(n[0].split()[2]) != int(row["points"]):
+        err.append("%s: vertex count %s, maps.csv %s" % (row["file"], n, row["points"]))
+    if os.path.getsize(p) != len(head) + len("end_header\n") + 24 * int(row["points"]):
+        err.append("%s: size %d" % (row["file"], os.path.getsize(p)))
+if err:
+    sys.exit("FAIL: " + "; ".join(err[:5]))
+print("ok: %d maps exported" % len(rows))
+EOF
+    set +e
+    msg=$("$BIN" run "$TWIN" --save-maps --maps-every 0 --out "$SCRATCH/maps_bad" 2>&1); rc=$?
+    set -e
+    [[ $rc -eq 2 ]] || fail "--maps-every 0: exit $rc, expected 2"
+    [[ $msg == *"--maps-every must be >= 1"* ]] || fail "--maps-every 0: $msg"
     ;;
   *) fail "unknown mode $MODE" ;;
 esac

@@ -11,6 +11,7 @@
 
 #include "the_sean/eval/ape.hpp"
 #include "the_sean/pipeline/runner.hpp"
+#include "the_sean/util/fs.hpp"
 
 namespace the_sean {
 
@@ -49,14 +50,12 @@ std::string MetricsCsvRow(const RunMetrics& m);
 class DecisionsCsvWriter {
  public:
   explicit DecisionsCsvWriter(const std::string& path);
-  ~DecisionsCsvWriter();
   void Write(const TickRecord& r);
-  void Commit();
+  void Commit() { out_.Commit(); }
   static std::string Header();
 
  private:
-  std::string path_, tmp_;
-  std::FILE* f_ = nullptr;
+  AtomicFileWriter out_;
 };
 
 }  // namespace the_sean

@@ -38,6 +38,7 @@ struct EstimatorTick {
   bool initialized_after = false;  ///< state after the tick
   bool reinitialized = false;      ///< tracking was lost in this tick
   bool forced_track = false;       ///< tracking ran because mapping needed a pose
+  bool reference_changed = false;  ///< a new tracking reference was set (initialisation or published map)
   int map_size = 0;                ///< points of the current reference map
   TrackingResult tracking;         ///< valid if outcome.tracked
   MappingResult mapping;           ///< valid if outcome.mapped
@@ -58,6 +59,9 @@ class Estimator {
   /// Tracked poses of rect_left in the world (one per tracking, plus the initialisation pose).
   const Trajectory& trajectory() const { return trajectory_; }
   const EventArray& left_buffer() const { return left_buffer_; }
+  /// The current tracking reference (the map of the last tick with reference_changed), nullptr
+  /// before the first initialisation.
+  const ReferenceMap* reference_map() const { return initialized_ ? mapper_->reference() : nullptr; }
   int reinitializations() const { return reinits_; }
   /// Operation counts of the TS, AA, tracking and mapping calls so far (ops_count.hpp).
   const OpsLedger& ops() const { return ops_; }

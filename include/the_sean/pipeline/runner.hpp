@@ -39,6 +39,9 @@ struct RunControl {
   uint64_t seed = 0;
   bool progress = true;                                      ///< progress lines on stderr
   std::function<void(const TickRecord&)> on_tick;            ///< called after every tick
+  /// Called after on_tick at every tick that set a new tracking reference (its map; valid only
+  /// during the call).
+  std::function<void(const ReferenceMap&)> on_map;
   /// Oracle diagnostics (Estimator::SetOracle): ground-truth T_gtworld_rectleft(t) and its uses.
   Estimator::PoseFn oracle_pose;
   bool oracle_map_poses = false;
