@@ -22,6 +22,9 @@ trigger:
     # Round 4 (2026-12-15, results/sean/tune4, same tuning twins, rule fixed before the runs):
     # cell_px 32 (4x fewer LI inputs, SEAN 2.2-2.4x cheaper per tick): tuning APE -2.1 %, TTR -11.8 %,
     # MTR -73.2 % vs esvo2 (cell 16: -0.4 / -16.5 / -73.1 %).
+    # Round 5 (2026-12-15, results/sean/tune5, same tuning twins, rule fixed before the runs, TTR
+    # counted after exploration): r_idle_track 0.7 (was 0.6): tuning APE -5.3 %, TTR -16.2 %
+    # (ticks >= 1 s: -14.1 %), MTR -73.2 % vs esvo2.
     network:
       idle_input_ticks: 10
       cell_px: 32
@@ -30,5 +33,5 @@ trigger:
       off_counterfactual: true
     reward:
       r_idle_map: 3.0
-      r_idle_track: 0.6
+      r_idle_track: 0.7
       idle_decay: per_tick
