@@ -25,6 +25,11 @@ trigger:
     # Round 5 (2026-12-15, results/sean/tune5, same tuning twins, rule fixed before the runs, TTR
     # counted after exploration): r_idle_track 0.7 (was 0.6): tuning APE -5.3 %, TTR -16.2 %
     # (ticks >= 1 s: -14.1 %), MTR -73.2 % vs esvo2.
+    # Round 6 (2026-12-15, results/sean/tune6, 4 seeds, rule fixed before the runs): r_idle_track
+    # 0.9 with the tracking safety cap max_idle_ticks_track 5 (deviation: force a track after 5 idle
+    # ticks = 50 ms): tuning APE +21.0 %, TTR after 1 s -26.5 %, MTR -74.7 % vs esvo2 (the round-5
+    # preset: +22.6 / -14.8 / -74.7 % with 4 seeds).
+    max_idle_ticks_track: 5
     network:
       idle_input_ticks: 10
       cell_px: 32
@@ -33,5 +38,5 @@ trigger:
       off_counterfactual: true
     reward:
       r_idle_map: 3.0
-      r_idle_track: 0.7
+      r_idle_track: 0.9
       idle_decay: per_tick

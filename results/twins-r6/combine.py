@@ -1,0 +1,29 @@
+#!/usr/bin/python3
+"""results/twins-r6/runs.csv: the round-6 presets (results/sean/tune6: AA r_idle_track 0.9 and max_idle_ticks_track 5, cell 32;
+TS unchanged) next to their fixed-rate baselines.
+
+  esvo, esvo2                 <- ../twins-full-head (10 twins) and ../twins-full-cd (04c, 04d), seeds 0-2
+  ts-the-sean                 <- ../twins-r4/ts (the unchanged TS preset)
+  aa-the-sean                 <- aa/ (aa-the-sean-r6), seeds 0-2
+  aa-the-sean-sean-map        <- ../twins-r4/ablation (`--sean map` does not read the tracking settings: the
+                                 run with this preset is byte-identical, checked on rpg_desk seed 0)
+  aa-the-sean-sean-track      <- ablation/ (seed 0)
+  aa-the-sean-sean-none       <- the esvo2 rows (as in ../twins-r4)
+
+Usage: /usr/bin/python3 -B results/twins-r6/combine.py
+"""
+import os
+import sys
+
+here = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(here, "..", "..", "scripts"))
+from tsb.merge import combine  # noqa: E402
+
+sources = [("../twins-full-head", {"esvo": "esvo", "esvo2": "esvo2"}),
+           ("../twins-full-cd", {"esvo": "esvo", "esvo2": "esvo2"}),
+           ("../twins-r4/ts", {"ts-the-sean-final": "ts-the-sean"}),
+           ("aa", {"aa-the-sean-r6": "aa-the-sean"}),
+           ("../twins-r4/ablation", {"aa-the-sean-r4-sean-map": "aa-the-sean-sean-map"}),
+           ("ablation", {"aa-the-sean-r6-sean-track": "aa-the-sean-sean-track"})]
+n = combine(here, sources)
+print("%d rows -> %s" % (n, os.path.join(here, "runs.csv")))
