@@ -1,0 +1,33 @@
+name: sean-tune7
+binary: /work/bin_t7/the_sean_bench
+out: /work/main/results/sean/tune7
+seeds: 4
+threads: 1
+sequences:
+- name: rpg_box_s101
+  path: /work/tw/tune3/rpg_box_s101
+- name: rpg_monitor_s102
+  path: /work/tw/tune3/rpg_monitor_s102
+- name: mvsec1_post_s103
+  path: /work/tw/tune3/mvsec1_post_s103
+- name: mvsec3_post_s104
+  path: /work/tw/tune3/mvsec3_post_s104
+- name: dsec_a_post_s105
+  path: /work/tw/tune3/dsec_a_post_s105
+- name: dsec_e_post_s106
+  path: /work/tw/tune3/dsec_e_post_s106
+methods:
+- name: esvo
+  method: esvo
+- name: ts-cap0
+  method: ts-the-sean
+  sets:
+    trigger.sean.max_idle_ticks_track: 0
+- name: ts-cap3
+  method: ts-the-sean
+  sets:
+    trigger.sean.max_idle_ticks_track: 3
+- name: ts-cap5
+  method: ts-the-sean
+  sets:
+    trigger.sean.max_idle_ticks_track: 5
