@@ -1,11 +1,9 @@
 #include "the_sean/eval/run_report.hpp"
 
 #include <fmt/format.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <vector>
 
 #include "the_sean/util/error.hpp"

@@ -5,7 +5,6 @@
 ///  - TTR = 100 * tracks / N and MTR = 100 * maps / N with N the number of decision ticks;
 ///  - metrics.csv, decisions.csv (one row per tick), timing.csv, trajectory.txt, config.yaml.
 
-#include <cstdio>
 #include <optional>
 #include <string>
 
