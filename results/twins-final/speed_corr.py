@@ -7,7 +7,10 @@ For every run of results/twins-final/runs.csv: the Pearson correlation over the 
 the fig5c / rates_speed plots). Prints one Markdown row per twin: mean over seeds of corr(speed,
 MTR) and corr(speed, TTR) for each variant, plus the mean over twins.
 Usage: /usr/bin/python3 -B results/twins-final/speed_corr.py [--window-s 1.0] [--runs CSV ...]
-       [--variants V ...]   (defaults: this directory's runs.csv, the four headline variants)
+       [--variants V ...] [--voluntary K]   (defaults: this directory's runs.csv, the four headline
+       variants; --voluntary K counts only the maps the agent decided itself, i.e. drops the maps
+       decided after >= K idle ticks, which trigger.sean.max_idle_ticks_map = K forces, as
+       results/sean/tune3/forced.py)
 """
 import argparse
 import collections
@@ -26,6 +29,7 @@ ap = argparse.ArgumentParser()
 ap.add_argument("--window-s", type=float, default=1.0)
 ap.add_argument("--runs", nargs="+", default=[os.path.join(here, "runs.csv")])
 ap.add_argument("--variants", nargs="+", default=["esvo", "ts-the-sean", "esvo2", "aa-the-sean"])
+ap.add_argument("--voluntary", type=int, default=0)
 a = ap.parse_args()
 variants = a.variants
 corr = collections.defaultdict(list)
@@ -41,8 +45,20 @@ for base, r in rows:
     sw = max(0.2, 2.5 * float(np.median(np.diff(gt_t))))
     v = np.interp(t, gt_t, tum.speed(gt_t, gt_p, window_s=sw))
     m = dec["initialized"] > 0
+    mapped = np.array(dec["mapped"], dtype=float)
+    if a.voluntary > 0:
+        idle = 0
+        for i in range(len(t)):
+            if not m[i]:
+                idle = 0
+            elif dec["a_map"][i] > 0:
+                if idle >= a.voluntary:
+                    mapped[i] = 0.0
+                idle = 0
+            else:
+                idle += 1
     for key in ("mapped", "tracked"):
-        x = sliding_rate(t, dec[key], a.window_s)
+        x = sliding_rate(t, mapped if key == "mapped" else dec[key], a.window_s)
         ok = m & (t >= gt_t[0]) & (t <= gt_t[-1])
         c = np.corrcoef(v[ok], x[ok])[0, 1] if np.std(v[ok]) > 0 and np.std(x[ok]) > 0 else float("nan")
         corr[(r["sequence"], r["variant"], key)].append(c)
