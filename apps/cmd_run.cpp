@@ -57,7 +57,7 @@ CommandFn AddRunCommand(CLI::App& app) {
   sub->add_option("--threads", a->threads, "worker threads (results do not depend on it)")->capture_default_str();
   sub->add_flag("--quiet", a->quiet, "no progress output");
   sub->add_flag("--save-maps", a->save_maps,
-                "write each new tracking reference map as a PLY point cloud (world frame) to OUT/maps/, indexed by maps.csv");
+                "write each new tracking reference map as a PLY point cloud (world frame) and a PNG of its inverse depth over the time surface to OUT/maps/, indexed by maps.csv");
   sub->add_option("--maps-every", a->maps_every, "with --save-maps: write every N-th map only (1 = all)")
       ->capture_default_str();
   sub->add_option("--oracle", a->oracle,
@@ -145,7 +145,8 @@ CommandFn AddRunCommand(CLI::App& app) {
     std::unique_ptr<MapExporter> maps;
     if (a->save_maps) {
       maps = std::make_unique<MapExporter>(JoinPath(a->out, "maps"), a->maps_every);
-      control.on_map = [&maps](const ReferenceMap& m) { maps->Add(m); };
+      maps->SetOverlay(seq.rig.P_left, cfg.options.mapping.inv_depth_min, cfg.options.mapping.inv_depth_max);
+      control.on_map = [&maps](const ReferenceMap& m, const TimeSurfaceFrame* ts) { maps->Add(m, ts); };
     }
     const RunSummary summary = RunPipeline(seq, cfg.options, control);
     decisions.Commit();

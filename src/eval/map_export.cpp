@@ -2,6 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -47,17 +50,53 @@ std::string MapPly(const ReferenceMap& map) {
   return s;
 }
 
+cv::Mat MapOverlay(const ReferenceMap& map, const cv::Mat& ts, const Mat34& P_left, double inv_depth_min,
+                   double inv_depth_max) {
+  TSB_ENSURE(ts.type() == CV_8UC1 && !ts.empty(), InternalError, "map overlay needs an 8-bit time surface");
+  TSB_ENSURE(inv_depth_max > inv_depth_min, InternalError, "map overlay: inverse depth range [{}, {}]",
+             inv_depth_min, inv_depth_max);
+  cv::Mat out;
+  cv::cvtColor(ts, out, cv::COLOR_GRAY2BGR);
+  // Jet colours of the 256 levels (OpenCV's COLORMAP_JET on a 1 x 256 ramp).
+  cv::Mat ramp(1, 256, CV_8UC1), jet;
+  for (int i = 0; i < 256; ++i) ramp.at<uint8_t>(0, i) = static_cast<uint8_t>(i);
+  cv::applyColorMap(ramp, jet, cv::COLORMAP_JET);
+  for (const Vec3& p : map.points_ref) {
+    if (!(p.z() > 0.0)) continue;
+    const Eigen::Vector3d x = P_left * p.homogeneous();
+    const int u = static_cast<int>(std::lround(x.x() / x.z())), v = static_cast<int>(std::lround(x.y() / x.z()));
+    if (u < 0 || v < 0 || u >= out.cols || v >= out.rows) continue;
+    const double s = std::clamp((1.0 / p.z() - inv_depth_min) / (inv_depth_max - inv_depth_min), 0.0, 1.0);
+    out.at<cv::Vec3b>(v, u) = jet.at<cv::Vec3b>(0, static_cast<int>(std::lround(255.0 * s)));
+  }
+  return out;
+}
+
+void MapExporter::SetOverlay(const Mat34& P_left, double inv_depth_min, double inv_depth_max) {
+  TSB_ENSURE(inv_depth_max > inv_depth_min, ConfigError, "map overlay: inverse depth range [{}, {}] is empty",
+             inv_depth_min, inv_depth_max);
+  overlay_ = Overlay{P_left, inv_depth_min, inv_depth_max};
+}
+
 MapExporter::MapExporter(const std::string& dir, int every)
     : dir_(dir), every_(every), index_(JoinPath(dir, "maps.csv")) {
   TSB_ENSURE(every >= 1, UsageError, "--maps-every must be >= 1, got {}", every);
   index_.Write("index,t,points,file,tx,ty,tz,qx,qy,qz,qw\n");
 }
 
-void MapExporter::Add(const ReferenceMap& map) {
+void MapExporter::Add(const ReferenceMap& map, const TimeSurfaceFrame* ts) {
   ++seen_;
   if ((seen_ - 1) % every_ != 0) return;
   const std::string file = fmt::format("map_{:06d}.ply", seen_ - 1);
   WriteFileAtomic(JoinPath(dir_, file), MapPly(map));
+  if (overlay_ && ts != nullptr && !ts->ts_left.empty()) {
+    std::vector<uchar> png;
+    TSB_ENSURE(cv::imencode(".png", MapOverlay(map, ts->ts_left, overlay_->P_left, overlay_->rho_min, overlay_->rho_max),
+                            png),
+               IoError, "cannot encode the overlay of map {}", seen_ - 1);
+    WriteFileAtomic(JoinPath(dir_, fmt::format("map_{:06d}.png", seen_ - 1)),
+                    std::string(reinterpret_cast<const char*>(png.data()), png.size()));
+  }
   Trajectory one;
   one.Push(map.t_ns, map.T_world_ref);
   std::string tum = FormatTum(one);  // "t tx ty tz qx qy qz qw\n"

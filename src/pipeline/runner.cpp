@@ -102,7 +102,8 @@ RunSummary RunPipeline(const Sequence& seq, const RunOptions& options, const Run
     summary.t_end_ns = t;
     if (control.on_tick) control.on_tick(rec);
     if (control.on_map && rec.estimator.reference_changed && estimator.reference_map() != nullptr) {
-      control.on_map(*estimator.reference_map());
+      const ReferenceMap& map = *estimator.reference_map();
+      control.on_map(map, estimator.time_surface_at(map.t_ns));
     }
     if (control.progress) {
       const double seq_s = NsToSec(t - t0);

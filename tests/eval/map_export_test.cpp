@@ -17,6 +17,8 @@
 #include "the_sean/pipeline/runner.hpp"
 #include "the_sean/util/fs.hpp"
 
+#include <opencv2/imgproc.hpp>
+
 namespace the_sean {
 namespace {
 
@@ -157,6 +159,37 @@ TEST(MapExport, EveryKthMapAndIndexOnlyOnCommit) {
   EXPECT_THROW(MapExporter(dir / "bad", 0), UsageError);
 }
 
+TEST(MapExport, OverlayDrawsEachPointInTheJetColourOfItsInverseDepthOverTheTimeSurface) {
+  // K = [100 0 40; 0 100 30], 80 x 60; points at depth 1 / rho for rho = 0.5 (min), 1.25, 2.0 (max).
+  Mat34 P = Mat34::Zero();
+  P << 100, 0, 40, 0, 0, 100, 30, 0, 0, 0, 1, 0;
+  ReferenceMap m;
+  m.points_ref = {Vec3(0.0, 0.0, 2.0), Vec3(0.08, -0.08, 0.8), Vec3(-0.1, 0.05, 0.5), Vec3(5.0, 0.0, 1.0)};
+  m.inv_depth_variance.assign(4, 0.0f);
+  m.age.assign(4, 0);
+  cv::Mat ts(60, 80, CV_8UC1);
+  for (int v = 0; v < 60; ++v)
+    for (int u = 0; u < 80; ++u) ts.at<uint8_t>(v, u) = static_cast<uint8_t>((3 * u + v) % 256);
+  const cv::Mat out = MapOverlay(m, ts, P, 0.5, 2.0);
+  ASSERT_EQ(out.type(), CV_8UC3);
+  ASSERT_EQ(out.size(), ts.size());
+  cv::Mat ramp(1, 256, CV_8UC1), jet;
+  for (int i = 0; i < 256; ++i) ramp.at<uint8_t>(0, i) = static_cast<uint8_t>(i);
+  cv::applyColorMap(ramp, jet, cv::COLORMAP_JET);
+  // (u, v) = (40, 30) far (level 0), (50, 20) rho 1.25 (level 128), (20, 40) near (level 255).
+  EXPECT_EQ(out.at<cv::Vec3b>(30, 40), jet.at<cv::Vec3b>(0, 0));
+  EXPECT_EQ(out.at<cv::Vec3b>(20, 50), jet.at<cv::Vec3b>(0, 128));
+  EXPECT_EQ(out.at<cv::Vec3b>(40, 20), jet.at<cv::Vec3b>(0, 255));
+  // Every other pixel is the time surface in grey (the fourth point projects outside the image).
+  int grey = 0;
+  for (int v = 0; v < 60; ++v)
+    for (int u = 0; u < 80; ++u) {
+      const uint8_t g = ts.at<uint8_t>(v, u);
+      grey += out.at<cv::Vec3b>(v, u) == cv::Vec3b(g, g, g) ? 1 : 0;
+    }
+  EXPECT_EQ(grey, 80 * 60 - 3);
+}
+
 // End to end on a 0.6 s demo twin (rpg_box calibration and trajectory, clean sensor, contrast
 // 0.4 as in tests/pipeline): every new tracking reference of an esvo run is exported; reading the
 // files back and taking them into each map's frame with maps.csv's pose gives the map's own points
@@ -177,16 +210,20 @@ TEST(MapExport, TwinRunMapsReadBackOntoTheExactSurfaces) {
 
   std::vector<ReferenceMap> seen;
   MapExporter ex(dir / "maps", 1);
+  ex.SetOverlay(seq.rig.P_left, cfg.options.mapping.inv_depth_min, cfg.options.mapping.inv_depth_max);
+  int with_ts = 0;
   RunControl control;
   control.progress = false;
   control.threads = 2;
-  control.on_map = [&](const ReferenceMap& m) {
+  control.on_map = [&](const ReferenceMap& m, const TimeSurfaceFrame* ts) {
     seen.push_back(m);
-    ex.Add(m);
+    with_ts += ts != nullptr && ts->t_ns == m.t_ns ? 1 : 0;
+    ex.Add(m, ts);
   };
   const RunSummary summary = RunPipeline(seq, cfg.options, control);
   ex.Commit();
   ASSERT_GE(seen.size(), 5u) << "maps " << summary.maps;
+  EXPECT_EQ(with_ts, static_cast<int>(seen.size()));  // every map comes with the TS it was built from
   EXPECT_EQ(ex.written(), static_cast<int64_t>(seen.size()));
 
   const std::vector<IndexRow> rows = ReadIndex(dir / "maps/maps.csv");
@@ -207,6 +244,7 @@ TEST(MapExport, TwinRunMapsReadBackOntoTheExactSurfaces) {
       worst = std::max(worst, (back[i] - m.points_ref[i]).norm() / m.points_ref[i].norm());
     }
     EXPECT_LT(worst, 1e-5) << "map " << k;
+    EXPECT_TRUE(FileExists(dir / fmt::format("maps/map_{:06d}.png", rows[k].index))) << "overlay of map " << k;
     cv::Mat depth;
     gt.RenderRectifiedDepth(m.t_ns, &depth);
     DepthPointErrors e = ScoreDepthPoints(back, depth, seq.rig.P_left);

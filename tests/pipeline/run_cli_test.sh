@@ -16,7 +16,8 @@
 #                                            from sean_forward to sean_backprop
 #   run_cli_test.sh BIN SCRATCH maps         --save-maps --maps-every 2: maps.csv lists references
 #                                            0, 2, 4, ... (>= 3 of them), each PLY exists with the listed
-#                                            vertex count and size; --maps-every 0 exits 2 (ground-truth
+#                                            vertex count and size and has its PNG overlay;
+#                                            --maps-every 0 exits 2 (ground-truth
 #                                            check of the clouds: tests/eval/map_export_test.cpp)
 # The twin: 1 s of the demo preset (rpg_box, 240x180), clean sensor, contrast 0.4 instead of 0.2
 # (half the events, to keep the test short). Bounds (loose but meaningful, not tuned to the
@@ -203,6 +204,9 @@ for k, row in enumerate(rows):
         err.append("%s: vertex count %s, maps.csv %s" % (row["file"], n, row["points"]))
     if os.path.getsize(p) != len(head) + len("end_header\n") + 24 * int(row["points"]):
         err.append("%s: size %d" % (row["file"], os.path.getsize(p)))
+    png = p[:-4] + ".png"
+    if not os.path.isfile(png) or open(png, "rb").read(8) != b"\x89PNG\r\n\x1a\n":
+        err.append("missing or invalid overlay " + os.path.basename(png))
 if err:
     sys.exit("FAIL: " + "; ".join(err[:5]))
 print("ok: %d maps exported" % len(rows))

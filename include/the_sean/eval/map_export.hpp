@@ -14,24 +14,41 @@
 /// `<dir>/maps.csv` lists them: `index,t,points,file,tx,ty,tz,qx,qy,qz,qw` with T_world_ref in TUM
 /// order (translation [m], unit quaternion, qw >= 0) and t in seconds. Each file is written
 /// atomically; maps.csv appears on Commit() only, so a failed run leaves no index.
+///
+/// With an overlay camera set (SetOverlay), each exported map also gets `map_<index>.png`: the left
+/// rectified time surface the map was built from, in grey, with every map point drawn at its
+/// projection x = P_left p_ref (nearest pixel) in the jet colour of its inverse depth,
+/// (rho - rho_min) / (rho_max - rho_min) clamped to [0, 1] (blue near rho_min = far, red near rho_max
+/// = near): ESVO's depth-over-TS view.
+
+#include <opencv2/core.hpp>
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
+#include "the_sean/geometry/se3.hpp"
 #include "the_sean/mapping/mapper.hpp"
+#include "the_sean/representation/time_surface.hpp"
 #include "the_sean/util/fs.hpp"
 
 namespace the_sean {
 
 /// The PLY file of one map (the bytes described above).
 std::string MapPly(const ReferenceMap& map);
+/// The overlay image (CV_8UC3) of `map` on the 8-bit time surface `ts` (CV_8U, rectified left).
+cv::Mat MapOverlay(const ReferenceMap& map, const cv::Mat& ts, const Mat34& P_left, double inv_depth_min,
+                   double inv_depth_max);
 
 class MapExporter {
  public:
   /// Writes every `every`-th map (1 = all, >= 1) into `dir` (created if missing).
   MapExporter(const std::string& dir, int every);
-  /// Counts the map; writes it if its count is 1, 1 + every, 1 + 2 every, ...
-  void Add(const ReferenceMap& map);
+  /// Also write the PNG overlay of every exported map (inverse-depth colour range [min, max] 1/m).
+  void SetOverlay(const Mat34& P_left, double inv_depth_min, double inv_depth_max);
+  /// Counts the map; writes it if its count is 1, 1 + every, 1 + 2 every, ... (and its overlay when
+  /// one is set and `ts` is given).
+  void Add(const ReferenceMap& map, const TimeSurfaceFrame* ts = nullptr);
   /// Publishes maps.csv.
   void Commit() { index_.Commit(); }
   int64_t seen() const { return seen_; }
@@ -41,6 +58,11 @@ class MapExporter {
   std::string dir_;
   int every_;
   int64_t seen_ = 0, written_ = 0;
+  struct Overlay {
+    Mat34 P_left;
+    double rho_min, rho_max;
+  };
+  std::optional<Overlay> overlay_;
   AtomicFileWriter index_;
 };
 

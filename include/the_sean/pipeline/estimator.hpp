@@ -62,6 +62,8 @@ class Estimator {
   /// The current tracking reference (the map of the last tick with reference_changed), nullptr
   /// before the first initialisation.
   const ReferenceMap* reference_map() const { return initialized_ ? mapper_->reference() : nullptr; }
+  /// The time-surface pair rendered at t_ns in this tick, nullptr if none was rendered at t_ns.
+  const TimeSurfaceFrame* time_surface_at(int64_t t_ns) const { return frame_t_ns_ == t_ns ? &frame_ : nullptr; }
   int reinitializations() const { return reinits_; }
   /// Operation counts of the TS, AA, tracking and mapping calls so far (ops_count.hpp).
   const OpsLedger& ops() const { return ops_; }

@@ -39,9 +39,10 @@ struct RunControl {
   uint64_t seed = 0;
   bool progress = true;                                      ///< progress lines on stderr
   std::function<void(const TickRecord&)> on_tick;            ///< called after every tick
-  /// Called after on_tick at every tick that set a new tracking reference (its map; valid only
-  /// during the call).
-  std::function<void(const ReferenceMap&)> on_map;
+  /// Called after on_tick at every tick that set a new tracking reference: its map and the
+  /// time-surface pair it was built from (nullptr if that tick rendered none at the map's time);
+  /// both valid only during the call.
+  std::function<void(const ReferenceMap&, const TimeSurfaceFrame*)> on_map;
   /// Oracle diagnostics (Estimator::SetOracle): ground-truth T_gtworld_rectleft(t) and its uses.
   Estimator::PoseFn oracle_pose;
   bool oracle_map_poses = false;
