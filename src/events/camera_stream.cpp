@@ -102,14 +102,6 @@ void ApplyRectLut(const RectLut& lut, EventArray* e) {
   }
 }
 
-bool DoubleSecondsToNs(double t_s, int64_t* t_ns) {
-  if (!std::isfinite(t_s) || std::fabs(t_s) > 9.2e9) return false;
-  const double s = std::floor(t_s);
-  const double frac = t_s - s;  // exact (Sterbenz), in [0, 1)
-  *t_ns = static_cast<int64_t>(s) * 1000000000LL + static_cast<int64_t>(std::llround(frac * 1e9));
-  return true;
-}
-
 double NsToDoubleSeconds(int64_t t_ns) {
   const int64_t sec = FloorDiv(t_ns, 1000000000LL);
   const int64_t rem = t_ns - sec * 1000000000LL;

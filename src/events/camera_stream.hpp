@@ -4,6 +4,7 @@
 /// (format-specific: DSEC, MVSEC, RPG text) and the generic stereo source that merges two of them
 /// by time, applies the raw->rectified look-up table and implements ReadUntil / SeekTo.
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -69,8 +70,17 @@ void ApplyRectLut(const RectLut& lut, EventArray* e);
 
 /// Seconds (float64, as MVSEC stores them) -> ns: the exact nearest ns of the double value
 /// (integer and fractional parts converted separately, so 1.5e9 s stamps lose nothing more).
-/// False if not finite or out of the int64 ns range.
-bool DoubleSecondsToNs(double t_s, int64_t* t_ns);
+/// False if not finite or out of the int64 ns range. Inline (once per MVSEC event): the fraction
+/// v = frac 1e9 in [0, 1e9] is rounded half away from zero as std::llround does, i + [v - i >= 1/2]
+/// with i = trunc(v), where v - i is exact (i <= v < i + 1 < 2^52).
+inline bool DoubleSecondsToNs(double t_s, int64_t* t_ns) {
+  if (!(std::fabs(t_s) <= 9.2e9)) return false;  // also NaN and +-inf
+  const double s = std::floor(t_s);
+  const double v = (t_s - s) * 1e9;  // t_s - s exact (Sterbenz), in [0, 1)
+  const int64_t i = static_cast<int64_t>(v);
+  *t_ns = static_cast<int64_t>(s) * 1000000000LL + i + (v - static_cast<double>(i) >= 0.5 ? 1 : 0);
+  return true;
+}
 /// ns -> the double nearest to t_ns / 1e9 (integer and fractional parts combined once).
 double NsToDoubleSeconds(int64_t t_ns);
 

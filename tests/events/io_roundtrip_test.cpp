@@ -370,7 +370,32 @@ TEST(TimeConversion, DoubleSecondsExactToNs) {
     ASSERT_TRUE(internal::DoubleSecondsToNs(internal::NsToDoubleSeconds(te), &back));
     ASSERT_LE(std::abs(back - te), 120);
   }
+  // The inline rounding equals the libm reference floor(t) 1e9 + llround(frac 1e9) on random
+  // stamps (relative, epoch, negative) and on fractions at and next to half a nanosecond.
+  auto reference = [](double t_s) {
+    const double s = std::floor(t_s);
+    return static_cast<int64_t>(s) * 1000000000LL + static_cast<int64_t>(std::llround((t_s - s) * 1e9));
+  };
+  std::vector<double> probes = {0.0, 1e-9, 0.5e-9, 1.5e-9, 2.5e-9, 0.9999999995, 0.99999999999999989,
+                                -1e-9, -0.5e-9, -0.9999999995, 1518196270.8725815, 9.1e9, -9.1e9};
+  for (int i = 0; i < 200000; ++i) {
+    const double u = rng.Uniform(0.0, 1.0);
+    probes.push_back(u * 3000.0);
+    probes.push_back(1.4e9 + u * 2e8);
+    probes.push_back(-u * 100.0);
+    const double half = (std::floor(u * 1e9) + 0.5) / 1e9;  // near k + 1/2 ns
+    probes.push_back(half);
+    probes.push_back(std::nextafter(half, 0.0));
+    probes.push_back(std::nextafter(half, 1.0));
+  }
+  for (double t : probes) {
+    int64_t got = 0;
+    ASSERT_TRUE(internal::DoubleSecondsToNs(t, &got)) << t;
+    ASSERT_EQ(got, reference(t)) << std::hexfloat << t;
+  }
   int64_t v = 0;
+  EXPECT_FALSE(internal::DoubleSecondsToNs(std::numeric_limits<double>::infinity(), &v));
+  EXPECT_FALSE(internal::DoubleSecondsToNs(-std::numeric_limits<double>::infinity(), &v));
   EXPECT_TRUE(internal::DoubleSecondsToNs(-0.25, &v));
   EXPECT_EQ(v, -250000000);
   EXPECT_FALSE(internal::DoubleSecondsToNs(std::nan(""), &v));
