@@ -57,10 +57,13 @@ cv::Mat MapOverlay(const ReferenceMap& map, const cv::Mat& ts, const Mat34& P_le
              inv_depth_min, inv_depth_max);
   cv::Mat out;
   cv::cvtColor(ts, out, cv::COLOR_GRAY2BGR);
-  // Jet colours of the 256 levels (OpenCV's COLORMAP_JET on a 1 x 256 ramp).
-  cv::Mat ramp(1, 256, CV_8UC1), jet;
-  for (int i = 0; i < 256; ++i) ramp.at<uint8_t>(0, i) = static_cast<uint8_t>(i);
-  cv::applyColorMap(ramp, jet, cv::COLORMAP_JET);
+  // Jet colours of the 256 levels (OpenCV's COLORMAP_JET on a 1 x 256 ramp), built once.
+  static const cv::Mat jet = [] {
+    cv::Mat ramp(1, 256, CV_8UC1), colours;
+    for (int i = 0; i < 256; ++i) ramp.at<uint8_t>(0, i) = static_cast<uint8_t>(i);
+    cv::applyColorMap(ramp, colours, cv::COLORMAP_JET);
+    return colours;
+  }();
   for (const Vec3& p : map.points_ref) {
     if (!(p.z() > 0.0)) continue;
     const Eigen::Vector3d x = P_left * p.homogeneous();
@@ -97,13 +100,8 @@ void MapExporter::Add(const ReferenceMap& map, const TimeSurfaceFrame* ts) {
     WriteFileAtomic(JoinPath(dir_, fmt::format("map_{:06d}.png", seen_ - 1)),
                     std::string(reinterpret_cast<const char*>(png.data()), png.size()));
   }
-  Trajectory one;
-  one.Push(map.t_ns, map.T_world_ref);
-  std::string tum = FormatTum(one);  // "t tx ty tz qx qy qz qw\n"
-  const std::size_t sp = tum.find(' ');
-  std::string pose = tum.substr(sp + 1);
-  for (char& c : pose) c = c == ' ' ? ',' : c;
-  index_.Write(fmt::format("{},{},{},{},{}", seen_ - 1, tum.substr(0, sp), map.points_ref.size(), file, pose));
+  index_.Write(fmt::format("{},{},{},{},{}\n", seen_ - 1, FormatStampSec(map.t_ns), map.points_ref.size(), file,
+                           FormatTumPose(map.T_world_ref, ',')));
   ++written_;
 }
 

@@ -125,17 +125,20 @@ Trajectory ParseTum(const std::string& text, const std::string& name) {
 
 Trajectory ReadTum(const std::string& path) { return ParseTum(ReadFile(path), path); }
 
+std::string FormatTumPose(const SE3& T, char sep) {
+  Eigen::Quaterniond q(T.linear());
+  q.normalize();
+  if (q.w() < 0) q.coeffs() *= -1.0;
+  const Vec3 t = T.translation();
+  return fmt::format("{:.9f}{}{:.9f}{}{:.9f}{}{:.9f}{}{:.9f}{}{:.9f}{}{:.9f}", t.x(), sep, t.y(), sep, t.z(), sep, q.x(),
+                     sep, q.y(), sep, q.z(), sep, q.w());
+}
+
 std::string FormatTum(const Trajectory& traj) {
   std::string s;
   s.reserve(traj.size() * 110);
   for (std::size_t i = 0; i < traj.size(); ++i) {
-    const SE3& T = traj.pose(i);
-    Eigen::Quaterniond q(T.linear());
-    q.normalize();
-    if (q.w() < 0) q.coeffs() *= -1.0;
-    const Vec3 t = T.translation();
-    s += fmt::format("{} {:.9f} {:.9f} {:.9f} {:.9f} {:.9f} {:.9f} {:.9f}\n", FormatStampSec(traj.stamp_ns(i)), t.x(),
-                     t.y(), t.z(), q.x(), q.y(), q.z(), q.w());
+    s += FormatStampSec(traj.stamp_ns(i)) + ' ' + FormatTumPose(traj.pose(i)) + '\n';
   }
   return s;
 }

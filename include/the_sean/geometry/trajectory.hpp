@@ -56,6 +56,9 @@ Trajectory ReadTum(const std::string& path);
 Trajectory ParseTum(const std::string& text, const std::string& name);
 /// TUM text: 9-decimal stamps, 9-decimal translation and quaternion components.
 std::string FormatTum(const Trajectory& traj);
+/// The pose part of a TUM line, "tx ty tz qx qy qz qw" (9 decimals, unit quaternion with qw >= 0),
+/// fields separated by `sep`, no line end.
+std::string FormatTumPose(const SE3& T, char sep = ' ');
 /// Writes atomically.
 void WriteTum(const std::string& path, const Trajectory& traj);
 /// "123.000456789" from ns, exact.
