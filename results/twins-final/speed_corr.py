@@ -23,7 +23,7 @@ import numpy as np
 here = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(here, "..", "..", "scripts"))
 from tsb import tum  # noqa: E402
-from tsb.plots import sliding_rate  # noqa: E402
+from tsb.plots import forced_maps, sliding_rate  # noqa: E402
 
 ap = argparse.ArgumentParser()
 ap.add_argument("--window-s", type=float, default=1.0)
@@ -47,16 +47,7 @@ for base, r in rows:
     m = dec["initialized"] > 0
     mapped = np.array(dec["mapped"], dtype=float)
     if a.voluntary > 0:
-        idle = 0
-        for i in range(len(t)):
-            if not m[i]:
-                idle = 0
-            elif dec["a_map"][i] > 0:
-                if idle >= a.voluntary:
-                    mapped[i] = 0.0
-                idle = 0
-            else:
-                idle += 1
+        mapped[np.array(forced_maps(dec["initialized"], dec["a_map"], a.voluntary))] = 0.0
     for key in ("mapped", "tracked"):
         x = sliding_rate(t, mapped if key == "mapped" else dec[key], a.window_s)
         ok = m & (t >= gt_t[0]) & (t <= gt_t[-1])

@@ -52,6 +52,23 @@ def sliding_rate(t, x, window_s):
     return 100.0 * (c[hi] - c[lo]) / n
 
 
+def forced_maps(initialized, a_map, k):
+    """Per tick: True where a map was decided right after >= k idle decision ticks while
+    initialised, i.e. where trigger.sean.max_idle_ticks_map = k forced it (decisions.csv columns
+    `initialized`, `a_map`)."""
+    out, idle = [], 0
+    for init, a in zip(initialized, a_map):
+        forced = False
+        if not int(init):
+            idle = 0
+        elif int(a):
+            forced, idle = idle >= k, 0
+        else:
+            idle += 1
+        out.append(forced)
+    return out
+
+
 class RunData:
     """What the plots need of one run folder: decisions, the estimate, the ground truth, APE."""
 
