@@ -20,13 +20,10 @@ import sys
 
 here = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(here, "..", "..", "scripts"))
-from tsb.merge import combine  # noqa: E402
+from tsb.merge import combine_with_baselines  # noqa: E402
 
-sources = [("../twins-full-head", {"esvo": "esvo", "esvo2": "esvo2"}),
-           ("../twins-full-cd", {"esvo": "esvo", "esvo2": "esvo2"}),
-           ("ts", {"ts-the-sean-final": "ts-the-sean"}),
-           ("aa", {"aa-the-sean-r4": "aa-the-sean"}),
-           ("ablation", {"aa-the-sean-r4-sean-map": "aa-the-sean-sean-map",
-                         "aa-the-sean-r4-sean-track": "aa-the-sean-sean-track"})]
-n = combine(here, sources)
-print("%d rows -> %s" % (n, os.path.join(here, "runs.csv")))
+combine_with_baselines(here, [
+    ("ts", {"ts-the-sean-final": "ts-the-sean"}),
+    ("aa", {"aa-the-sean-r4": "aa-the-sean"}),
+    ("ablation", {"aa-the-sean-r4-sean-map": "aa-the-sean-sean-map",
+                  "aa-the-sean-r4-sean-track": "aa-the-sean-sean-track"})])

@@ -17,13 +17,10 @@ import sys
 
 here = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(here, "..", "..", "scripts"))
-from tsb.merge import combine  # noqa: E402
+from tsb.merge import combine_with_baselines  # noqa: E402
 
-sources = [("../twins-full-head", {"esvo": "esvo", "esvo2": "esvo2"}),
-           ("../twins-full-cd", {"esvo": "esvo", "esvo2": "esvo2"}),
-           ("../twins-r4/ts", {"ts-the-sean-final": "ts-the-sean"}),
-           ("aa", {"aa-the-sean-r5": "aa-the-sean"}),
-           ("../twins-r4/ablation", {"aa-the-sean-r4-sean-map": "aa-the-sean-sean-map"}),
-           ("ablation", {"aa-the-sean-r5-sean-track": "aa-the-sean-sean-track"})]
-n = combine(here, sources)
-print("%d rows -> %s" % (n, os.path.join(here, "runs.csv")))
+combine_with_baselines(here, [
+    ("../twins-r4/ts", {"ts-the-sean-final": "ts-the-sean"}),
+    ("aa", {"aa-the-sean-r5": "aa-the-sean"}),
+    ("../twins-r4/ablation", {"aa-the-sean-r4-sean-map": "aa-the-sean-sean-map"}),
+    ("ablation", {"aa-the-sean-r5-sean-track": "aa-the-sean-sean-track"})])

@@ -75,6 +75,19 @@ def merge(out_dir, runs_csv=None):
     return rows
 
 
+# The fixed-rate baselines of every full-twin table set under results/ (10 twins, then 04c / 04d),
+# seeds 0-2, as folders relative to the set.
+TWIN_BASELINES = [("../twins-full-head", {"esvo": "esvo", "esvo2": "esvo2"}),
+                  ("../twins-full-cd", {"esvo": "esvo", "esvo2": "esvo2"})]
+
+
+def combine_with_baselines(here, sources, out="runs.csv"):
+    """combine(HERE, TWIN_BASELINES + sources) and a one-line report; returns the row count."""
+    n = combine(here, TWIN_BASELINES + list(sources), out)
+    print("%d rows -> %s" % (n, os.path.join(here, out)))
+    return n
+
+
 def combine(here, sources, out="runs.csv"):
     """Rows of several runs.csv into HERE/OUT: sources = [(subfolder, {variant: new name}), ...].
 
