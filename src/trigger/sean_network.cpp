@@ -332,61 +332,133 @@ SeanCounts SeanInputLayout::Count(const EventArray& events, std::size_t begin, s
   SeanCounts c;
   c.steps = steps;
   c.n_events = static_cast<int64_t>(end - begin);
+  const int64_t* ts = events.t_ns.data();
+  const uint16_t* xs = events.x.data();
+  const uint16_t* ys = events.y.data();
+  const uint8_t* ps = events.p.data();
+  const int32_t* cell_of_x = cell_of_x_.data();
+  const int32_t* row_of_y = row_of_y_.data();
+  const int width = width_, height = height_;
+  const bool split = channels_ == 2;
+
+  // Step of an event: k = ceil((t - t0) / step) - 1 clamped to [0, T-1], i.e. step k covers
+  // (t0 + k step, t0 + (k+1) step], step 0 extends to -inf and step T-1 to +inf.
+  // For time-ordered input the events of step k are [seg[k], seg[k+1]), seg from a binary search
+  // of the step ends. Pass 1 checks every event against its step's interval; an unordered window
+  // (whose split is then meaningless) is recounted with the formula per event. Same k either way
+  // (test SeanCount.IncrementalStepsEqualTheFormula).
+  std::vector<std::size_t>& seg = seg_;
+  seg.assign(static_cast<std::size_t>(steps) + 1, end);
+  seg[0] = begin;
+  for (int k = 0; k + 1 < steps; ++k) {
+    const int64_t hi = t0 + static_cast<int64_t>(k + 1) * step_ns;
+    std::size_t lo = seg[k], n = end - lo;  // first event with t > hi in [seg[k], end)
+    while (n > 0) {
+      const std::size_t half = n / 2;
+      if (ts[lo + half] <= hi) {
+        lo += half + 1;
+        n -= half + 1;
+      } else {
+        n = half;
+      }
+    }
+    seg[k + 1] = lo;
+  }
+
   // Pass 1: active neurons in order of first event (slot_ marks them), integer counts per neuron
-  // and step in a dense [neurons x T] table (no indirection through the slot, integer increments:
-  // the same counts as float increments, exact below 2^24 events per neuron and step).
-  // Step of an event: k = ceil((t - t0) / step) - 1 clamped to [0, T-1]. Events are usually
-  // time-ordered, so k is tracked incrementally against the step's end (t0 + (k+1) step]; an event
-  // before the current step (unordered input) falls back to the division. Same k either way.
-  const std::size_t need = static_cast<std::size_t>(num_neurons()) * static_cast<std::size_t>(steps);
-  if (dense_.size() < need) dense_.resize(need, 0);  // all zero between calls
+  // and step in a dense [neurons x T x lanes] table: consecutive events go to different lanes, so
+  // increments of one counter by neighbouring events (usually the same cell) do not wait for each
+  // other; pass 2 sums the lanes. Integer counts: exact below 2^24 per step. Sensor bounds and the
+  // step intervals are checked branch-free on the way (the index is clamped meanwhile) and acted on
+  // after the pass: out-of-sensor events throw, an unordered window is recounted by the formula.
+  const std::size_t cells = static_cast<std::size_t>(num_neurons()) * static_cast<std::size_t>(steps);
+  const std::size_t lanes = cells <= (std::size_t{1} << 16) ? kCountLanes : 1;
+  if (dense_.size() < cells * lanes) dense_.resize(cells * lanes, 0);  // all zero between calls
   int32_t* dense = dense_.data();
   int32_t* seen = slot_.data();
-  c.neuron.reserve(static_cast<std::size_t>(num_neurons()));
-  int64_t k_cur = 0, k_end = t0 + step_ns;  // step k_cur covers (k_end - step, k_end]
-  for (std::size_t e = begin; e < end; ++e) {
-    const int x = events.x[e], y = events.y[e];
-    TSB_ENSURE(x < width_ && y < height_, DataError,
-               "SEAN: event {} at ({}, {}) outside the {}x{} sensor", e, x, y, width_, height_);
-    const int32_t cell = row_of_y_[y] + cell_of_x_[x];
-    const int32_t n = channels_ == 2 ? cell * 2 + (events.p[e] ? 1 : 0) : cell;
+  if (order_.size() < static_cast<std::size_t>(num_neurons())) order_.resize(static_cast<std::size_t>(num_neurons()));
+  int32_t* order = order_.data();
+  std::size_t n_active = 0;
+  const unsigned w1 = static_cast<unsigned>(width - 1), h1 = static_cast<unsigned>(height - 1);
+  bool outside = false;
+  auto neuron_of = [&](std::size_t e) -> int32_t {
+    const unsigned x = xs[e], y = ys[e];
+    outside |= (x > w1) | (y > h1);
+    const int32_t cell = row_of_y[std::min(y, h1)] + cell_of_x[std::min(x, w1)];
+    const int32_t n = split ? cell * 2 + (ps[e] ? 1 : 0) : cell;
     if (seen[n] < 0) {
       seen[n] = 0;
-      c.neuron.push_back(n);
+      order[n_active++] = n;
     }
-    const int64_t t = events.t_ns[e];
-    int64_t k;
-    if (t <= k_end && (k_cur == 0 || t > k_end - step_ns)) {
-      k = k_cur;
-    } else if (t > k_end) {
-      while (t > k_end && k_cur < steps - 1) {
-        ++k_cur;
-        k_end += step_ns;
+    return n;
+  };
+  auto clear = [&]() {
+    for (std::size_t a = 0; a < n_active; ++a) {
+      std::fill_n(dense + static_cast<std::size_t>(order[a]) * steps * lanes, steps * lanes, 0);
+      seen[order[a]] = -1;
+    }
+    n_active = 0;
+  };
+  bool ordered = true;
+  for (int k = 0; k < steps; ++k) {
+    const int64_t lo = k == 0 ? std::numeric_limits<int64_t>::min() : t0 + static_cast<int64_t>(k) * step_ns;
+    const int64_t hi = k == steps - 1 ? std::numeric_limits<int64_t>::max() : t0 + static_cast<int64_t>(k + 1) * step_ns;
+    std::size_t e = seg[k];
+    const std::size_t e_end = seg[k + 1];
+    bool in = true;
+    if (lanes == kCountLanes) {
+      for (; e + kCountLanes <= e_end; e += kCountLanes) {
+        for (std::size_t l = 0; l < kCountLanes; ++l) {
+          const int64_t t = ts[e + l];
+          in &= (t > lo) & (t <= hi);
+          ++dense[(static_cast<std::size_t>(neuron_of(e + l)) * steps + k) * kCountLanes + l];
+        }
       }
-      k = k_cur;
-    } else {
-      const int64_t d = t - t0;
-      k = d <= 0 ? 0 : (d + step_ns - 1) / step_ns - 1;
-      if (k >= steps) k = steps - 1;
     }
-    ++dense[static_cast<std::size_t>(n) * steps + k];
+    for (std::size_t l = 0; e < e_end; ++e, l += lanes == 1 ? 0 : 1) {  // < kCountLanes left
+      const int64_t t = ts[e];
+      in &= (t > lo) & (t <= hi);
+      ++dense[(static_cast<std::size_t>(neuron_of(e)) * steps + k) * lanes + l];
+    }
+    ordered &= in;
+  }
+  if (!outside && !ordered) {
+    clear();
+    for (std::size_t e = begin; e < end; ++e) {
+      const int64_t d = ts[e] - t0;
+      int64_t k = d <= 0 ? 0 : (d + step_ns - 1) / step_ns - 1;
+      if (k >= steps) k = steps - 1;
+      ++dense[static_cast<std::size_t>(neuron_of(e)) * steps * lanes + static_cast<std::size_t>(k) * lanes];
+    }
+  }
+  if (outside) {
+    clear();
+    for (std::size_t e = begin; e < end; ++e) {
+      TSB_ENSURE(xs[e] < width && ys[e] < height, DataError, "SEAN: event {} at ({}, {}) outside the {}x{} sensor", e,
+                 xs[e], ys[e], width, height);
+    }
   }
   // Pass 2: sparse entries per neuron; clear the scratch.
-  c.offset.reserve(c.neuron.size() + 1);
+  c.neuron.assign(order, order + n_active);
+  c.offset.reserve(n_active + 1);
   c.offset.push_back(0);
-  c.step.reserve(c.neuron.size() * static_cast<std::size_t>(steps));
-  c.count.reserve(c.neuron.size() * static_cast<std::size_t>(steps));
-  for (std::size_t k = 0; k < c.neuron.size(); ++k) {
-    int32_t* row = dense + static_cast<std::size_t>(c.neuron[k]) * steps;
+  c.step.reserve(n_active * static_cast<std::size_t>(steps));
+  c.count.reserve(n_active * static_cast<std::size_t>(steps));
+  for (std::size_t a = 0; a < n_active; ++a) {
+    int32_t* row = dense + static_cast<std::size_t>(order[a]) * steps * lanes;
     for (int t = 0; t < steps; ++t) {
-      if (row[t] != 0) {
+      int32_t sum = 0;
+      for (std::size_t l = 0; l < lanes; ++l) {
+        sum += row[static_cast<std::size_t>(t) * lanes + l];
+        row[static_cast<std::size_t>(t) * lanes + l] = 0;
+      }
+      if (sum != 0) {
         c.step.push_back(static_cast<int16_t>(t));
-        c.count.push_back(static_cast<float>(row[t]));
-        row[t] = 0;
+        c.count.push_back(static_cast<float>(sum));
       }
     }
     c.offset.push_back(static_cast<int32_t>(c.step.size()));
-    seen[c.neuron[k]] = -1;
+    seen[order[a]] = -1;
   }
   return c;
 }

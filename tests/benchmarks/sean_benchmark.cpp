@@ -93,6 +93,22 @@ void BM_SeanDecisionTick(benchmark::State& st) {
   st.counters["OPs"] = benchmark::Counter(ops, benchmark::Counter::kAvgIterations);
 }
 
+// Input counting alone (SeanInputLayout::Count): per-event cost of a decision's encoding.
+void BM_SeanCount(benchmark::State& st) {
+  const int w = static_cast<int>(st.range(0)), h = static_cast<int>(st.range(1));
+  const Ticks ticks = MakeTicks(w, h, st.range(2), st.range(4) != 0, 32);
+  const SeanInputLayout layout(NetOptions(st), w, h);
+  std::size_t i = 0;
+  int64_t events = 0;
+  for (auto _ : st) {
+    const std::size_t k = i++ % ticks.events.size();
+    const SeanCounts c = layout.Count(ticks.events[k], 0, ticks.events[k].size(), ticks.t_end[k], 10);
+    benchmark::DoNotOptimize(c.step.data());
+    events += c.n_events;
+  }
+  st.counters["events/s"] = benchmark::Counter(double(events), benchmark::Counter::kIsRate);
+}
+
 void BM_SeanTrainStep(benchmark::State& st) {
   const int w = static_cast<int>(st.range(0)), h = static_cast<int>(st.range(1));
   const Ticks ticks = MakeTicks(w, h, st.range(2), st.range(4) != 0, 128);
@@ -181,6 +197,9 @@ void PolicyArgs(benchmark::internal::Benchmark* b) {
 
 BENCHMARK(BM_SeanDecisionTick)->Apply(Args);
 BENCHMARK(BM_SeanTrainStep)->Apply(Args);
+BENCHMARK(BM_SeanCount)->ArgNames({"w", "h", "events", "cell_px", "edges"})
+    ->Args({346, 260, 5000, 32, 1})->Args({640, 480, 64000, 32, 1})->Args({640, 480, 64000, 16, 1})
+    ->Args({640, 480, 64000, 32, 0})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_SeanPolicyTick)->Apply(PolicyArgs);
 
 }  // namespace

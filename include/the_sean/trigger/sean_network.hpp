@@ -156,7 +156,10 @@ class SeanInputLayout {
   int64_t step_ns_;
   std::vector<int32_t> cell_of_x_, row_of_y_;  // x / cell_px, (y / cell_px) cells_x
   mutable std::vector<int32_t> slot_;   // >= 0: neuron seen in this window
-  mutable std::vector<int32_t> dense_;  // counts per neuron and step, zero between calls
+  mutable std::vector<int32_t> dense_;  // counts per neuron, step (and lane), zero between calls
+  mutable std::vector<int32_t> order_;  // active neurons in order of first event
+  mutable std::vector<std::size_t> seg_;  // first event of each step (+ end)
+  static constexpr int kCountLanes = 4;  // independent counters per (neuron, step) in the ordered path
 };
 
 class SeanNetwork {
