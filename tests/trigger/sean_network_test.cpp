@@ -207,8 +207,15 @@ TEST(SeanCount, StepBoundariesAndPooling) {
   ASSERT_EQ(c2.active(), 1u);
   EXPECT_EQ(c2.count[0], 1.0f);
   EventArray bad;
+  bad.push_back(9, 5, t_end, 0);
   bad.push_back(10, 0, t_end, 0);
-  EXPECT_THROW(layout.Count(bad, 0, 1, t_end, 3), DataError);
+  EXPECT_THROW(layout.Count(bad, 0, 2, t_end, 3), DataError);
+  // the failed call left no counts or marks behind
+  const SeanCounts c3 = layout.Count(ev, 0, ev.size(), t_end, 3);
+  EXPECT_EQ(c3.neuron, c.neuron);
+  EXPECT_EQ(c3.offset, c.offset);
+  EXPECT_EQ(c3.step, c.step);
+  EXPECT_EQ(c3.count, c.count);
 }
 
 /// Count's incremental step tracking equals k = ceil((t - t0) / step) - 1 clamped to [0, T-1],
