@@ -210,12 +210,12 @@ TEST(SeanCount, StepBoundariesAndPooling) {
   bad.push_back(9, 5, t_end, 0);
   bad.push_back(10, 0, t_end, 0);
   EXPECT_THROW(layout.Count(bad, 0, 2, t_end, 3), DataError);
-  // the failed call left no counts or marks behind
-  const SeanCounts c3 = layout.Count(ev, 0, ev.size(), t_end, 3);
-  EXPECT_EQ(c3.neuron, c.neuron);
-  EXPECT_EQ(c3.offset, c.offset);
-  EXPECT_EQ(c3.step, c.step);
-  EXPECT_EQ(c3.count, c.count);
+  // the failed call left no counts or marks behind: its valid event alone counts once
+  const SeanCounts c3 = layout.Count(bad, 0, 1, t_end, 3);
+  ASSERT_EQ(c3.active(), 1u);
+  EXPECT_EQ(c3.neuron[0], layout.NeuronOf(9, 5, 0));
+  ASSERT_EQ(c3.count.size(), 1u);
+  EXPECT_EQ(c3.count[0], 1.0f);
 }
 
 /// Count's incremental step tracking equals k = ceil((t - t0) / step) - 1 clamped to [0, T-1],
