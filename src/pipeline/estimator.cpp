@@ -119,12 +119,8 @@ MappingInput Estimator::MakeMappingInput(int64_t t_ns, const SE3& T_world_obs) {
 
 TrackingResult Estimator::RunTracking(int64_t t_ns) {
   const TimeSurfaceFrame& f = LeftFrame(t_ns);
-  SE3 T_init = T_world_cur_;
-  if (options_.tracking.motion_prior == MotionPrior::kConstantVelocity && velocity_dt_ns_ > 0) {
-    // Extrapolate the last relative motion to this tick (scaled in the tangent space).
-    const double s = static_cast<double>(t_ns - t_cur_ns_) / static_cast<double>(velocity_dt_ns_);
-    T_init = T_world_cur_ * ExpSE3(s * LogSE3(velocity_));
-  }
+  SE3 T_init = PredictInitialPose(options_.tracking.motion_prior, T_world_prev_, t_prev_ns_, T_world_cur_, t_cur_ns_,
+                                  t_ns, MsToNs(options_.tracking.prior_max_extrapolation_ms));
   if (oracle_track_init_) OraclePose(t_ns, &T_init);
   TrackingResult r;
   {
@@ -142,7 +138,7 @@ void Estimator::Lose(int64_t t_ns, EstimatorTick* tick) {
   tick->reinitialized = true;
   tick->outcome.lost = true;
   T_world_anchor_ = options_.scheduler.reinit_keep_pose ? T_world_cur_ : SE3::Identity();
-  velocity_dt_ns_ = 0;
+  t_prev_ns_ = t_cur_ns_;  // no previous pose: the next tracking starts from the anchor
 }
 
 EstimatorTick Estimator::Tick(int64_t t_ns, bool map, bool track) {
@@ -168,7 +164,7 @@ EstimatorTick Estimator::Tick(int64_t t_ns, bool map, bool track) {
         SE3 T_gtworld_init;
         oracle_aligned_ = oracle_ != nullptr && oracle_(t_ns, &T_gtworld_init);
         if (oracle_aligned_) T_world_gtworld_ = T_world_anchor_ * T_gtworld_init.inverse();
-        t_cur_ns_ = t_ns;
+        t_cur_ns_ = t_prev_ns_ = t_ns;
         tracker_->SetReference(*ref);
         tick.reference_changed = true;
         if (trajectory_.empty() || t_ns > trajectory_.t_end_ns()) trajectory_.Push(t_ns, T_world_cur_);
@@ -198,9 +194,8 @@ EstimatorTick Estimator::Tick(int64_t t_ns, bool map, bool track) {
       tick.initialized_after = false;
       return tick;
     }
-    const SE3 T_prev = T_world_cur_;
-    velocity_ = T_prev.inverse() * tick.tracking.T_world_cur;
-    velocity_dt_ns_ = t_ns - t_cur_ns_;
+    T_world_prev_ = T_world_cur_;
+    t_prev_ns_ = t_cur_ns_;
     T_world_cur_ = tick.tracking.T_world_cur;
     t_cur_ns_ = t_ns;
     if (t_ns > trajectory_.t_end_ns()) trajectory_.Push(t_ns, T_world_cur_);

@@ -128,9 +128,11 @@ bool AllFinite(const SE3& T) { return T.matrix().allFinite(); }
 }  // namespace
 
 SE3 PredictInitialPose(MotionPrior prior, const SE3& T_world_prev, int64_t t_prev_ns, const SE3& T_world_last,
-                       int64_t t_last_ns, int64_t t_ns) {
+                       int64_t t_last_ns, int64_t t_ns, int64_t max_extrapolation_ns) {
   if (prior == MotionPrior::kZero || t_prev_ns >= t_last_ns) return T_world_last;
-  const double s = static_cast<double>(t_ns - t_last_ns) / static_cast<double>(t_last_ns - t_prev_ns);
+  int64_t dt = t_ns - t_last_ns;
+  if (max_extrapolation_ns > 0) dt = std::min(dt, max_extrapolation_ns);
+  const double s = static_cast<double>(dt) / static_cast<double>(t_last_ns - t_prev_ns);
   const Vec6 xi = LogSE3(T_world_prev.inverse() * T_world_last);
   return T_world_last * ExpSE3(s * xi);
 }

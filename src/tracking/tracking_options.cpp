@@ -19,6 +19,7 @@ void TrackingOptions::Check(const std::string& path) const {
   TSB_CHECK_GE(path, batch_size, 6);  // Eigen LM needs at least as many residuals as unknowns
   TSB_CHECK_GE(path, max_iterations, 1);
   TSB_CHECK_GT(path, huber_threshold, 0.0);
+  TSB_CHECK_GE(path, prior_max_extrapolation_ms, 0.0);
   TSB_CHECK_RANGE(path, min_valid_fraction, 0.0, 1.0);
   TSB_CHECK_GE(path, min_points, 6);  // a 6-DoF solve needs at least 6 residuals
   TSB_CHECK_GE(path, border_px, 0);

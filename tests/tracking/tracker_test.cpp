@@ -406,6 +406,11 @@ TEST(PredictInitialPose, ZeroMotionAndConstantVelocity) {
   // No previous pose: zero motion.
   const SE3 none = PredictInitialPose(MotionPrior::kConstantVelocity, p2, t2, p2, t2, t3);
   EXPECT_EQ(none.matrix(), p2.matrix());
+  // Capped at 10 ms: a 20 ms gap extrapolates 10 ms of motion; a cap beyond the gap changes nothing.
+  const SE3 capped = PredictInitialPose(MotionPrior::kConstantVelocity, p1, t1, p2, t2, t3, 10'000'000);
+  EXPECT_THAT(capped.matrix(), testing::EigenNear(pose_at(1.02).matrix(), 1e-9));
+  const SE3 loose = PredictInitialPose(MotionPrior::kConstantVelocity, p1, t1, p2, t2, t3, 20'000'000);
+  EXPECT_EQ(loose.matrix(), cv.matrix());
 }
 
 TEST(TrackingOptions, LoadsSolverNamesStrictly) {

@@ -106,8 +106,8 @@ class Estimator {
   SE3 T_world_cur_ = SE3::Identity();
   SE3 T_world_anchor_ = SE3::Identity();  ///< pose the next initialisation is anchored at
   int64_t t_cur_ns_ = 0;
-  SE3 velocity_ = SE3::Identity();        ///< T_prev_cur per tracking, for the constant-velocity prior
-  int64_t velocity_dt_ns_ = 0;
+  SE3 T_world_prev_ = SE3::Identity();    ///< pose of the tracking before the last (motion prior)
+  int64_t t_prev_ns_ = 0;                 ///< its time; == t_cur_ns_ when there is none
   Trajectory trajectory_;
   int reinits_ = 0;
   PoseFn oracle_;

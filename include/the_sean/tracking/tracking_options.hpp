@@ -24,6 +24,9 @@ struct TrackingOptions {
   TrackingSolver solver = TrackingSolver::kEsvoMiniBatch;
   /// Initial guess the caller passes to Track() (zero = ESVO; PredictInitialPose implements both).
   MotionPrior motion_prior = MotionPrior::kZero;
+  /// constant_velocity: extrapolate at most this much motion past the last tracked pose [ms],
+  /// 0 = no cap (the whole gap since the last tracking).
+  double prior_max_extrapolation_ms = 0.0;
   double min_valid_fraction = 0.1;     ///< fewer valid projections than this fraction = lost
   int min_points = 300;                ///< fewer sampled reference points than this = lost (ESVO: BATCH_SIZE)
   int border_px = 1;                   ///< projections closer to the border than this are invalid
@@ -47,6 +50,7 @@ struct TrackingOptions {
     v("huber_threshold", huber_threshold);
     v.Enum("solver", solver, TrackingSolverNames());
     v.Enum("motion_prior", motion_prior, MotionPriorNames());
+    v("prior_max_extrapolation_ms", prior_max_extrapolation_ms);
     v("min_valid_fraction", min_valid_fraction);
     v("min_points", min_points);
     v("border_px", border_px);
