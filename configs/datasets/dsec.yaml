@@ -14,12 +14,9 @@ tracking:
   # map-poses), 37.1 cm with this prior (README, issue 6). `--set tracking.motion_prior=zero`
   # restores ESVO's behaviour.
   motion_prior: constant_velocity
-  # Extrapolate at most one decision tick (10 ms) of motion past the last tracked pose: a no-op for
-  # the fixed-rate methods (every tick tracked; byte-identical), and after ticks that THE-SEAN
-  # skips it keeps the error of one registration's velocity from being multiplied by the gap.
-  # Chosen on the DSEC tuning twins (results/sean/tune10, rule A): TS-THE-SEAN vs esvo APE
-  # -32.5 % -> -40.9 %, AA-THE-SEAN vs esvo2 +40.2 % -> +8.5 %.
-  prior_max_extrapolation_ms: 10
+  # Not capped (tracking.prior_max_extrapolation_ms 0): a cap of one tick helped THE-SEAN on the
+  # DSEC tuning twins (results/sean/tune10) but made AA-THE-SEAN 3x worse on the full DSEC twins
+  # (results/twins-r10), so it was reverted.
 scheduler:
   min_map_points: 300
 trigger:

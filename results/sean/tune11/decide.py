@@ -22,10 +22,8 @@ def load(sub, variant, name, only=None):
 
 load("../tune7", "esvo", "esvo")
 load("../tune6", "esvo2", "esvo2")
-load("../tune7", "ts-cap0", "ts", twins[:4])
-load("../tune10", "ts-cap1t", "ts", twins[4:])
-load("../tune6", "aa-rt0.9-cap5", "aa", twins[:4])
-load("../tune10", "aa-cap1t", "aa", twins[4:])
+load("../tune7", "ts-cap0", "ts")
+load("../tune6", "aa-rt0.9-cap5", "aa")
 for m in ["ts", "aa"]:
     for g in gains:
         load(".", "%s-g%s" % (m, g), "%s-g%s" % (m, g))

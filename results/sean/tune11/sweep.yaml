@@ -1,5 +1,5 @@
 name: sean-tune11
-binary: /work/bin_t11/the_sean_bench
+binary: /work/bin_t12/the_sean_bench
 out: /work/main/results/sean/tune11
 seeds: 4
 threads: 1
