@@ -20,12 +20,9 @@ trigger:
     # evaluation window): TS-THE-SEAN vs esvo APE -17.3 %, TTR -24.8 %, MTR -26.9 % (6 twins, 2 seeds).
     network:
       idle_input_ticks: 10
-      # Round 11 (2026-12-15, results/sean/tune11, 4 seeds, rule fixed before the runs): input gain
-      # 0.1 instead of 2.0 (= tau (V_th - V_r), one event fires a resting neuron): a 16 px cell then
-      # fires at a rate that grows with its event count instead of at every step it has an event.
-      # Tuning twins vs esvo: APE -40.6 %, TTR -17.0 %, MTR -61.4 %, no twin worse by > 10 %
-      # (gain 2.0: -15.9 / -24.8 / -26.3 %, mvsec1_post +19 %).
-      input_gain: 0.1
+      # Round 11 (results/sean/tune11) chose input_gain 0.1 on the tuning twins (APE -40.6 %, MTR
+      # -61.4 % vs esvo); on the 12 full twins it gave APE -24.2 % vs the preset's -28.2 % (MVSEC 1/2
+      # worse, 4 tracking losses), so the validation rule reverted it (results/twins-r11).
     learning:
       epsilon_clock: network_step
       off_counterfactual: true
