@@ -29,14 +29,19 @@ trigger:
     # 0.9 with the tracking safety cap max_idle_ticks_track 5 (deviation: force a track after 5 idle
     # ticks = 50 ms): tuning APE +21.0 %, TTR after 1 s -26.5 %, MTR -74.7 % vs esvo2 (the round-5
     # preset: +22.6 / -14.8 / -74.7 % with 4 seeds).
+    # Round 12 (2026-12-15, results/sean/tune12, 4 seeds, rule fixed before the runs): input_gain 0.1
+    # (graded input: a 32 px cell fires at a rate that grows with its event count, instead of at
+    # every step it has an event) with r_idle_track 0.7: tuning APE +4.7 %, TTR -21.1 %, MTR -71.9 %
+    # vs esvo2, 1 twin worse by > 10 % (round 6 preset: +21.0 / -27.8 / -74.7 %, 3 twins).
     max_idle_ticks_track: 5
     network:
       idle_input_ticks: 10
       cell_px: 32
+      input_gain: 0.1
     learning:
       epsilon_clock: network_step
       off_counterfactual: true
     reward:
       r_idle_map: 3.0
-      r_idle_track: 0.9
+      r_idle_track: 0.7
       idle_decay: per_tick
