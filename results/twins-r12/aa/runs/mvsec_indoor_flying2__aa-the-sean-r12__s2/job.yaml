@@ -1,0 +1,26 @@
+id: mvsec_indoor_flying2__aa-the-sean-r12__s2
+sequence: mvsec_indoor_flying2
+variant: aa-the-sean-r12
+method: aa-the-sean
+sean: null
+seed: 2
+params: {}
+threads: 1
+dataset: mvsec
+paper_name: indoor2
+sequence_path: /work/tw/full/mvsec_indoor_flying2
+gt: /work/tw/full/mvsec_indoor_flying2/groundtruth.txt
+command:
+- /work/bin_t14/the_sean_bench
+- run
+- /work/tw/full/mvsec_indoor_flying2
+- --method
+- aa-the-sean
+- --out
+- /work/main/results/twins-r12/aa/runs/mvsec_indoor_flying2__aa-the-sean-r12__s2
+- --seed
+- '2'
+- --threads
+- '1'
+- --quiet
+index: 18

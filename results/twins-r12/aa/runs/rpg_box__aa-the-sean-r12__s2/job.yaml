@@ -1,0 +1,26 @@
+id: rpg_box__aa-the-sean-r12__s2
+sequence: rpg_box
+variant: aa-the-sean-r12
+method: aa-the-sean
+sean: null
+seed: 2
+params: {}
+threads: 1
+dataset: rpg
+paper_name: box
+sequence_path: /work/tw/full/rpg_box
+gt: /work/tw/full/rpg_box/groundtruth.txt
+command:
+- /work/bin_t14/the_sean_bench
+- run
+- /work/tw/full/rpg_box
+- --method
+- aa-the-sean
+- --out
+- /work/main/results/twins-r12/aa/runs/rpg_box__aa-the-sean-r12__s2
+- --seed
+- '2'
+- --threads
+- '1'
+- --quiet
+index: 3
