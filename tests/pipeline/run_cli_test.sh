@@ -19,6 +19,8 @@
 #                                            vertex count and size and has its PNG overlay;
 #                                            --maps-every 0 exits 2 (ground-truth
 #                                            check of the clouds: tests/eval/map_export_test.cpp)
+#   run_cli_test.sh BIN SCRATCH prior_cap    tracking.prior_max_extrapolation_ms 10: a fixed-rate run
+#                                            is byte-identical, a run that skips ticks differs
 # The twin: 1 s of the demo preset (rpg_box, 240x180), clean sensor, contrast 0.4 instead of 0.2
 # (half the events, to keep the test short). Bounds (loose but meaningful, not tuned to the
 # result): after the SGM initialisation ESVO must track the whole second without loss
@@ -216,6 +218,33 @@ EOF
     set -e
     [[ $rc -eq 2 ]] || fail "--maps-every 0: exit $rc, expected 2"
     [[ $msg == *"--maps-every must be >= 1"* ]] || fail "--maps-every 0: $msg"
+    ;;
+  prior_cap)
+    # tracking.prior_max_extrapolation_ms caps the constant-velocity extrapolation at min(gap, cap):
+    # with a 10 ms cap a run that tracks every 10 ms tick (esvo2) is byte-identical to the uncapped
+    # one; a run that skips tracking ticks (aa-the-sean, exploring) starts some registrations
+    # elsewhere and so differs. A negative cap exits 2 naming the key.
+    [[ -f $TWIN/twin.yaml ]] || fail "no twin (fixture pipeline_twin did not run)"
+    cv=(--set tracking.motion_prior=constant_velocity)
+    cap=(--set tracking.prior_max_extrapolation_ms=10)
+    for m in esvo2 aa-the-sean; do
+      "$BIN" run "$TWIN" --method $m --seed 7 --quiet "${cv[@]}" --out "$SCRATCH/cv_$m" > "$SCRATCH/cv_$m.log" 2>&1 \
+        || { cat "$SCRATCH/cv_$m.log" >&2; fail "run $m"; }
+      "$BIN" run "$TWIN" --method $m --seed 7 --quiet "${cv[@]}" "${cap[@]}" --out "$SCRATCH/cap_$m" \
+        > "$SCRATCH/cap_$m.log" 2>&1 || { cat "$SCRATCH/cap_$m.log" >&2; fail "run $m with the cap"; }
+    done
+    cmp "$SCRATCH/cv_esvo2/trajectory.txt" "$SCRATCH/cap_esvo2/trajectory.txt" || fail "esvo2: the cap changed a fixed-rate run"
+    grep -q "prior_max_extrapolation_ms: 10" "$SCRATCH/cap_esvo2/config.yaml" || fail "cap not in config.yaml"
+    # aa-the-sean must have skipped a tracking tick while initialised (else the cap cannot act)
+    skipped=$(awk -F, 'NR > 1 && $4 == 1 && $7 == 0' "$SCRATCH/cv_aa-the-sean/decisions.csv" | wc -l)
+    [[ $skipped -gt 0 ]] || fail "aa-the-sean skipped no tracking tick"
+    ! cmp -s "$SCRATCH/cv_aa-the-sean/trajectory.txt" "$SCRATCH/cap_aa-the-sean/trajectory.txt" \
+      || fail "aa-the-sean: the cap changed nothing after $skipped skipped ticks"
+    set +e
+    msg=$("$BIN" run "$TWIN" --set tracking.prior_max_extrapolation_ms=-1 --out "$SCRATCH/cap_bad" 2>&1); rc=$?
+    set -e
+    [[ $rc -eq 2 ]] || fail "negative cap: exit $rc, expected 2"
+    [[ $msg == *"prior_max_extrapolation_ms"* ]] || fail "negative cap: $msg"
     ;;
   *) fail "unknown mode $MODE" ;;
 esac
