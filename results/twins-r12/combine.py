@@ -3,7 +3,8 @@
 unchanged) next to their fixed-rate baselines.
 
   esvo, esvo2                 <- ../twins-full-head (10 twins) and ../twins-full-cd (04c, 04d), seeds 0-2
-  ts-the-sean                 <- ../twins-r4/ts (the unchanged TS preset)
+  ts-the-sean                 <- ts/ (ts-the-sean-r12: the unchanged TS preset rerun with this binary; trajectories
+                                 and decisions byte-identical to ../twins-r4/ts, timings of this machine state)
   aa-the-sean                 <- aa/ (aa-the-sean-r12), seeds 0-2
   aa-the-sean-sean-map        <- ablation/ (seed 0; the gain changes the mapping agent too)
   aa-the-sean-sean-track      <- ablation/ (seed 0)
@@ -19,7 +20,7 @@ sys.path.insert(0, os.path.join(here, "..", "..", "scripts"))
 from tsb.merge import combine_with_baselines  # noqa: E402
 
 combine_with_baselines(here, [
-    ("../twins-r4/ts", {"ts-the-sean-final": "ts-the-sean"}),
+    ("ts", {"ts-the-sean-r12": "ts-the-sean"}),
     ("aa", {"aa-the-sean-r12": "aa-the-sean"}),
     ("ablation", {"aa-the-sean-r12-sean-map": "aa-the-sean-sean-map",
                   "aa-the-sean-r12-sean-track": "aa-the-sean-sean-track"})])

@@ -1,0 +1,26 @@
+id: dsec_zurich_city_04a__ts-the-sean-r12__s1
+sequence: dsec_zurich_city_04a
+variant: ts-the-sean-r12
+method: ts-the-sean
+sean: null
+seed: 1
+params: {}
+threads: 1
+dataset: dsec
+paper_name: city04a
+sequence_path: /work/tw/full/dsec_zurich_city_04a
+gt: /work/tw/full/dsec_zurich_city_04a/groundtruth.txt
+command:
+- /work/bin_t14/the_sean_bench
+- run
+- /work/tw/full/dsec_zurich_city_04a
+- --method
+- ts-the-sean
+- --out
+- /work/main/results/twins-r12/ts/runs/dsec_zurich_city_04a__ts-the-sean-r12__s1
+- --seed
+- '1'
+- --threads
+- '1'
+- --quiet
+index: 35

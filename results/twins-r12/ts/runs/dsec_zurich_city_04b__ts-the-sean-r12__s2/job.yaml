@@ -1,0 +1,26 @@
+id: dsec_zurich_city_04b__ts-the-sean-r12__s2
+sequence: dsec_zurich_city_04b
+variant: ts-the-sean-r12
+method: ts-the-sean
+sean: null
+seed: 2
+params: {}
+threads: 1
+dataset: dsec
+paper_name: city04b
+sequence_path: /work/tw/full/dsec_zurich_city_04b
+gt: /work/tw/full/dsec_zurich_city_04b/groundtruth.txt
+command:
+- /work/bin_t14/the_sean_bench
+- run
+- /work/tw/full/dsec_zurich_city_04b
+- --method
+- ts-the-sean
+- --out
+- /work/main/results/twins-r12/ts/runs/dsec_zurich_city_04b__ts-the-sean-r12__s2
+- --seed
+- '2'
+- --threads
+- '1'
+- --quiet
+index: 24

@@ -1,0 +1,26 @@
+id: dsec_zurich_city_04c__ts-the-sean-r12__s2
+sequence: dsec_zurich_city_04c
+variant: ts-the-sean-r12
+method: ts-the-sean
+sean: null
+seed: 2
+params: {}
+threads: 1
+dataset: dsec
+paper_name: city04c
+sequence_path: /work/tw/full/dsec_zurich_city_04c
+gt: /work/tw/full/dsec_zurich_city_04c/groundtruth.txt
+command:
+- /work/bin_t14/the_sean_bench
+- run
+- /work/tw/full/dsec_zurich_city_04c
+- --method
+- ts-the-sean
+- --out
+- /work/main/results/twins-r12/ts/runs/dsec_zurich_city_04c__ts-the-sean-r12__s2
+- --seed
+- '2'
+- --threads
+- '1'
+- --quiet
+index: 30

@@ -1,0 +1,26 @@
+id: dsec_zurich_city_04e__ts-the-sean-r12__s0
+sequence: dsec_zurich_city_04e
+variant: ts-the-sean-r12
+method: ts-the-sean
+sean: null
+seed: 0
+params: {}
+threads: 1
+dataset: dsec
+paper_name: city04e
+sequence_path: /work/tw/full/dsec_zurich_city_04e
+gt: /work/tw/full/dsec_zurich_city_04e/groundtruth.txt
+command:
+- /work/bin_t14/the_sean_bench
+- run
+- /work/tw/full/dsec_zurich_city_04e
+- --method
+- ts-the-sean
+- --out
+- /work/main/results/twins-r12/ts/runs/dsec_zurich_city_04e__ts-the-sean-r12__s0
+- --seed
+- '0'
+- --threads
+- '1'
+- --quiet
+index: 25

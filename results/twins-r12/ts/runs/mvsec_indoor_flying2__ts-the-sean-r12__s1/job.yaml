@@ -1,0 +1,26 @@
+id: mvsec_indoor_flying2__ts-the-sean-r12__s1
+sequence: mvsec_indoor_flying2
+variant: ts-the-sean-r12
+method: ts-the-sean
+sean: null
+seed: 1
+params: {}
+threads: 1
+dataset: mvsec
+paper_name: indoor2
+sequence_path: /work/tw/full/mvsec_indoor_flying2
+gt: /work/tw/full/mvsec_indoor_flying2/groundtruth.txt
+command:
+- /work/bin_t14/the_sean_bench
+- run
+- /work/tw/full/mvsec_indoor_flying2
+- --method
+- ts-the-sean
+- --out
+- /work/main/results/twins-r12/ts/runs/mvsec_indoor_flying2__ts-the-sean-r12__s1
+- --seed
+- '1'
+- --threads
+- '1'
+- --quiet
+index: 17

@@ -1,0 +1,26 @@
+id: mvsec_indoor_flying3__ts-the-sean-r12__s0
+sequence: mvsec_indoor_flying3
+variant: ts-the-sean-r12
+method: ts-the-sean
+sean: null
+seed: 0
+params: {}
+threads: 1
+dataset: mvsec
+paper_name: indoor3
+sequence_path: /work/tw/full/mvsec_indoor_flying3
+gt: /work/tw/full/mvsec_indoor_flying3/groundtruth.txt
+command:
+- /work/bin_t14/the_sean_bench
+- run
+- /work/tw/full/mvsec_indoor_flying3
+- --method
+- ts-the-sean
+- --out
+- /work/main/results/twins-r12/ts/runs/mvsec_indoor_flying3__ts-the-sean-r12__s0
+- --seed
+- '0'
+- --threads
+- '1'
+- --quiet
+index: 19

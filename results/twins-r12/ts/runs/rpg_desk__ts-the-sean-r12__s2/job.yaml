@@ -1,0 +1,26 @@
+id: rpg_desk__ts-the-sean-r12__s2
+sequence: rpg_desk
+variant: ts-the-sean-r12
+method: ts-the-sean
+sean: null
+seed: 2
+params: {}
+threads: 1
+dataset: rpg
+paper_name: desk
+sequence_path: /work/tw/full/rpg_desk
+gt: /work/tw/full/rpg_desk/groundtruth.txt
+command:
+- /work/bin_t14/the_sean_bench
+- run
+- /work/tw/full/rpg_desk
+- --method
+- ts-the-sean
+- --out
+- /work/main/results/twins-r12/ts/runs/rpg_desk__ts-the-sean-r12__s2
+- --seed
+- '2'
+- --threads
+- '1'
+- --quiet
+index: 12
