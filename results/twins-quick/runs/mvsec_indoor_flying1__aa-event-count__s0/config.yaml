@@ -37,6 +37,8 @@ mapping:
   bm_step: 1
   bm_zncc_threshold: 0.1
   bm_subpixel: true
+  bm_uniqueness: 0
+  bm_lr_tolerance: -1
   residual_vis_threshold: 20
   stdvar_vis_threshold: 0.02
   age_vis_threshold: 1
@@ -67,6 +69,7 @@ mapping:
   aa_process_event_num: 3000
   aa_cells_x: 8
   aa_cells_y: 6
+  aa_sort_recency: false
   min_step_points: 100
   sampling_seed: 1
   eta_select_points: 0.1
@@ -85,6 +88,7 @@ tracking:
   huber_threshold: 50
   solver: esvo_minibatch
   motion_prior: zero
+  prior_max_extrapolation_ms: 0
   min_valid_fraction: 0.1
   min_points: 300
   border_px: 1
@@ -137,9 +141,11 @@ trigger:
       epsilon_clock: decision
       reward_scale: 4
       q_zero: -1
+      off_counterfactual: false
     reward:
       normalize: true
       norm_rate: 0.01
+      ne_norm_rate: 0.01
       alpha: 1
       lambda_e: 0.5
       gamma_map: 0.9

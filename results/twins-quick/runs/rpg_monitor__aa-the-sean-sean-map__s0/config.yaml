@@ -37,6 +37,8 @@ mapping:
   bm_step: 1
   bm_zncc_threshold: 0.3
   bm_subpixel: false
+  bm_uniqueness: 0
+  bm_lr_tolerance: -1
   residual_vis_threshold: 30
   stdvar_vis_threshold: 0.1
   age_vis_threshold: 2
@@ -67,6 +69,7 @@ mapping:
   aa_process_event_num: 6000
   aa_cells_x: 4
   aa_cells_y: 3
+  aa_sort_recency: false
   min_step_points: 100
   sampling_seed: 1
   eta_select_points: 0.1
@@ -85,6 +88,7 @@ tracking:
   huber_threshold: 50
   solver: esvo_minibatch
   motion_prior: zero
+  prior_max_extrapolation_ms: 0
   min_valid_fraction: 0.1
   min_points: 300
   border_px: 1
@@ -105,9 +109,9 @@ trigger:
     max_idle_ticks: 0
   sean:
     network:
-      cell_px: 16
+      cell_px: 32
       split_polarity: false
-      input_gain: 2
+      input_gain: 0.1
       learn_input_gain: false
       tau: 2
       tau_li: 2
@@ -134,19 +138,21 @@ trigger:
       epsilon_decay: 0.001
       epsilon_schedule: linear
       epsilon_min: 0.01
-      epsilon_clock: decision
+      epsilon_clock: network_step
       reward_scale: 4
       q_zero: -1
+      off_counterfactual: true
     reward:
       normalize: true
       norm_rate: 0.01
+      ne_norm_rate: 0.01
       alpha: 1
       lambda_e: 0.5
       gamma_map: 0.9
       gamma_track: 0.9
-      r_idle_map: 1.8
-      r_idle_track: 0.6
+      r_idle_map: 3
+      r_idle_track: 0.7
       idle_decay: per_tick
       lost_penalty: 0
-    max_idle_ticks_map: 0
-    max_idle_ticks_track: 0
+    max_idle_ticks_map: 50
+    max_idle_ticks_track: 5
