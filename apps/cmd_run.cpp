@@ -32,6 +32,7 @@ CommandFn AddRunCommand(CLI::App& app) {
     int threads = 1;
     bool quiet = false;
     bool save_maps = false;
+    bool print_config = false;
     int maps_every = 1;
   };
   auto a = std::make_shared<Args>();
@@ -40,7 +41,7 @@ CommandFn AddRunCommand(CLI::App& app) {
   sub->add_option("--method", a->method,
                   "esvo | esvo2 | ts-the-sean | aa-the-sean | ts-event-count | aa-event-count")
       ->capture_default_str();
-  sub->add_option("--out", a->out, "output directory")->required();
+  sub->add_option("--out", a->out, "output directory (required unless --print-config)");
   sub->add_option("--config", a->configs, "YAML overlay(s) of the resolved options (strict keys)");
   sub->add_option("--set", a->sets, "single override key.path=value (e.g. mapping.bm_zncc_threshold=0.2)");
   sub->add_option("--sean", a->sean, "which decisions SEAN takes: both|map|track|none (ablation, Table III)");
@@ -56,6 +57,9 @@ CommandFn AddRunCommand(CLI::App& app) {
   sub->add_option("--seed", a->seed, "seed of every random choice (sampling, exploration)")->capture_default_str();
   sub->add_option("--threads", a->threads, "worker threads (results do not depend on it)")->capture_default_str();
   sub->add_flag("--quiet", a->quiet, "no progress output");
+  sub->add_flag("--print-config", a->print_config,
+                "print the resolved configuration (the config.yaml a run would write, with its sources) and exit "
+                "without running");
   sub->add_flag("--save-maps", a->save_maps,
                 "write each new tracking reference map as a PLY point cloud (world frame) and a PNG of its inverse depth over the time surface to OUT/maps/, indexed by maps.csv");
   sub->add_option("--maps-every", a->maps_every, "with --save-maps: write every N-th map only (1 = all)")
@@ -69,6 +73,7 @@ CommandFn AddRunCommand(CLI::App& app) {
     if (a->quiet) SetLogLevel(LogLevel::kQuiet);
     TSB_ENSURE(a->threads >= 1, UsageError, "--threads must be >= 1, got {}", a->threads);
     TSB_ENSURE(a->maps_every >= 1, UsageError, "--maps-every must be >= 1, got {}", a->maps_every);
+    TSB_ENSURE(a->print_config || !a->out.empty(), UsageError, "--out is required (or --print-config)");
     OpenOptions open;
     open.format = EnumFromString<DatasetFormat, UsageError>(a->format, DatasetFormatNames(), "--format");
     open.calib = a->calib;
@@ -129,17 +134,22 @@ CommandFn AddRunCommand(CLI::App& app) {
       }
     }
 
+    const std::string config_yaml =
+        "# resolved configuration of: the_sean_bench run, sources applied in order:\n# " +
+        [&] {
+          std::string s;
+          for (const auto& src : cfg.sources) s += (s.empty() ? "" : ", ") + src;
+          return s;
+        }() +
+        fmt::format("\n# sequence: {}  seed: {}  threads: {}{}\n", seq_path, a->seed, a->threads,
+                    a->oracle == "none" ? "" : "  oracle: " + a->oracle) +
+        OptionsToYaml(cfg.options);
+    if (a->print_config) {
+      std::fputs(config_yaml.c_str(), stdout);
+      return 0;
+    }
     MakeDirs(a->out);
-    WriteFileAtomic(JoinPath(a->out, "config.yaml"),
-                    "# resolved configuration of: the_sean_bench run, sources applied in order:\n# " +
-                        [&] {
-                          std::string s;
-                          for (const auto& src : cfg.sources) s += (s.empty() ? "" : ", ") + src;
-                          return s;
-                        }() +
-                        fmt::format("\n# sequence: {}  seed: {}  threads: {}{}\n", seq_path, a->seed, a->threads,
-                                    a->oracle == "none" ? "" : "  oracle: " + a->oracle) +
-                        OptionsToYaml(cfg.options));
+    WriteFileAtomic(JoinPath(a->out, "config.yaml"), config_yaml);
     DecisionsCsvWriter decisions(JoinPath(a->out, "decisions.csv"));
     control.on_tick = [&decisions](const TickRecord& r) { decisions.Write(r); };
     std::unique_ptr<MapExporter> maps;

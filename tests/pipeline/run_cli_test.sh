@@ -21,6 +21,7 @@
 #                                            check of the clouds: tests/eval/map_export_test.cpp)
 #   run_cli_test.sh BIN SCRATCH prior_cap    tracking.prior_max_extrapolation_ms 10: a fixed-rate run
 #                                            is byte-identical, a run that skips ticks differs
+#   run_cli_test.sh BIN SCRATCH print_config --print-config prints the run's config.yaml and writes nothing
 # The twin: 1 s of the demo preset (rpg_box, 240x180), clean sensor, contrast 0.4 instead of 0.2
 # (half the events, to keep the test short). Bounds (loose but meaningful, not tuned to the
 # result): after the SGM initialisation ESVO must track the whole second without loss
@@ -245,6 +246,23 @@ EOF
     set -e
     [[ $rc -eq 2 ]] || fail "negative cap: exit $rc, expected 2"
     [[ $msg == *"prior_max_extrapolation_ms"* ]] || fail "negative cap: $msg"
+    ;;
+  print_config)
+    # --print-config prints exactly the config.yaml a run with the same arguments writes, creates
+    # nothing, and needs no --out; without either a run exits 2.
+    [[ -f $TWIN/twin.yaml ]] || fail "no twin (fixture pipeline_twin did not run)"
+    args=(run "$TWIN" --method aa-the-sean --seed 5 --quiet --duration 0.3 --set tracking.prior_max_extrapolation_ms=5)
+    "$BIN" "${args[@]}" --out "$SCRATCH/pc_run" > "$SCRATCH/pc_run.log" 2>&1 || { cat "$SCRATCH/pc_run.log" >&2; fail "run"; }
+    "$BIN" "${args[@]}" --print-config > "$SCRATCH/pc_print.yaml" || fail "--print-config exited non-zero"
+    cmp "$SCRATCH/pc_print.yaml" "$SCRATCH/pc_run/config.yaml" || fail "--print-config differs from the run's config.yaml"
+    grep -q "prior_max_extrapolation_ms: 5" "$SCRATCH/pc_print.yaml" || fail "--set not applied"
+    "$BIN" run "$TWIN" --print-config --out "$SCRATCH/pc_none" > /dev/null || fail "--print-config with --out"
+    [[ ! -e $SCRATCH/pc_none ]] || fail "--print-config created the output folder"
+    set +e
+    msg=$("$BIN" run "$TWIN" 2>&1); rc=$?
+    set -e
+    [[ $rc -eq 2 ]] || fail "run without --out: exit $rc, expected 2"
+    [[ $msg == *"--out is required"* ]] || fail "run without --out: $msg"
     ;;
   *) fail "unknown mode $MODE" ;;
 esac
