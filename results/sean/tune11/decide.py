@@ -2,61 +2,24 @@
 """Round 11's rule (README): input gains vs the current presets on the 6 tuning twins.
 
 Usage: /usr/bin/python3 -B results/sean/tune11/decide.py"""
-import csv
 import os
-import statistics as st
+import sys
 
 here = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.dirname(here))
+from rounds import Runs, targets_rule  # noqa: E402
+
 twins = ["rpg_box_s101", "rpg_monitor_s102", "mvsec1_post_s103", "mvsec3_post_s104", "dsec_a_post_s105",
          "dsec_e_post_s106"]
 gains = ["0.5", "0.2", "0.1"]
-runs = {}
-
-
-def load(sub, variant, name, only=None):
-    for r in csv.DictReader(open(os.path.join(here, sub, "runs.csv"))):
-        if r["variant"] == variant and r["status"] == "ok" and (only is None or r["sequence"] in only):
-            runs.setdefault((name, r["sequence"]), []).append(
-                (float(r["ape_rms_cm"]), float(r["ttr_pct"]), float(r["mtr_pct"]), int(r["reinits"])))
-
-
-load("../tune7", "esvo", "esvo")
-load("../tune6", "esvo2", "esvo2")
-load("../tune7", "ts-cap0", "ts")
-load("../tune6", "aa-rt0.9-cap5", "aa")
+runs = Runs(here)
+runs.load("../tune7", "esvo")
+runs.load("../tune6", "esvo2")
+runs.load("../tune7", "ts-cap0", "ts")
+runs.load("../tune6", "aa-rt0.9-cap5", "aa")
 for m in ["ts", "aa"]:
     for g in gains:
-        load(".", "%s-g%s" % (m, g), "%s-g%s" % (m, g))
-
-
-def mean(n, t, i=0):
-    return st.mean(v[i] for v in runs[(n, t)])
-
-
-def change(a, b, i=0):
-    return 100 * st.mean((mean(a, t, i) - mean(b, t, i)) / mean(b, t, i) for t in twins)
-
-
-def worse(a, b):
-    return [t for t in twins if mean(a, t) > 1.1 * mean(b, t)]
-
+        runs.load(".", "%s-g%s" % (m, g))
 
 for m, b in [("ts", "esvo"), ("aa", "esvo2")]:
-    names = [m] + ["%s-g%s" % (m, g) for g in gains]
-    print("## %s vs %s (APE cm mean±std / TTR / MTR (reinits))\n" % (m, b))
-    print("| twin | %s | " % b + " | ".join(names) + " |")
-    print("|---|---|" + "---|" * len(names))
-    for t in twins:
-        print("| %s | " % t + " | ".join("%.2f±%.2f / %.1f / %.1f (%d)" % (
-            mean(n, t), st.stdev(v[0] for v in runs[(n, t)]), mean(n, t, 1), mean(n, t, 2),
-            sum(v[3] for v in runs[(n, t)])) for n in [b] + names) + " |")
-    print()
-    cur = change(m, b)
-    best = None
-    for n in names:
-        c, ttr, mtr, w = change(n, b), change(n, b, 1), change(n, b, 2), worse(n, b)
-        print("%-8s APE %+.1f %%, TTR %+.1f %%, MTR %+.1f %%, worse > 10 %%: %s" % (n, c, ttr, mtr, w or "none"))
-        if n != m and ttr <= -15 and mtr <= -35 and (best is None or c < best[1]):
-            best = (n, c, len(w))
-    ok = best is not None and best[1] < cur and best[2] <= len(worse(m, b))
-    print("candidate:", best, "-> adopt" if ok else "-> keep the current preset", "\n")
+    targets_rule(runs, twins, m, b, ["%s-g%s" % (m, g) for g in gains])

@@ -1,0 +1,77 @@
+"""Shared pieces of the tuning rounds' decide.py scripts (results/sean/tune9 ... tune12): seed
+results per (name, twin) from sweep runs.csv files, their means, the mean per-twin change against a
+baseline, the twins worse by > 10 %, the per-twin Markdown table, and round 11/12's rule.
+
+Each decide.py keeps its own rule as its README states it; this module only holds what they share."""
+import csv
+import os
+import statistics as st
+
+
+class Runs:
+    """(APE RMS cm, TTR %, MTR %, reinits) of every ok run, per (name, twin)."""
+
+    def __init__(self, here):
+        self.here = here
+        self.runs = {}
+
+    def load(self, folder, variant, name=None, twins=None):
+        """Runs of `variant` in HERE/folder/runs.csv (only `twins` if given) under `name` (default: variant)."""
+        for r in csv.DictReader(open(os.path.join(self.here, folder, "runs.csv"))):
+            if r["variant"] == variant and r["status"] == "ok" and (twins is None or r["sequence"] in twins):
+                self.runs.setdefault((name or variant, r["sequence"]), []).append(
+                    (float(r["ape_rms_cm"]), float(r["ttr_pct"]), float(r["mtr_pct"]), int(r["reinits"])))
+
+    def seeds(self, name, twin):
+        return self.runs[(name, twin)]
+
+    def mean(self, name, twin, i=0):
+        """Seed mean of column i (0 APE, 1 TTR, 2 MTR)."""
+        return st.mean(v[i] for v in self.runs[(name, twin)])
+
+    def std(self, name, twin):
+        """Sample std of APE over seeds."""
+        return st.stdev(v[0] for v in self.runs[(name, twin)])
+
+    def reinits(self, name, twins):
+        return sum(v[3] for t in twins for v in self.runs[(name, t)])
+
+    def change(self, a, b, twins, i=0):
+        """Mean over twins of (a - b) / b of the seed means, in %."""
+        return 100 * st.mean((self.mean(a, t, i) - self.mean(b, t, i)) / self.mean(b, t, i) for t in twins)
+
+    def worse(self, a, b, twins):
+        """Twins where a's APE seed mean is more than 10 % above b's."""
+        return [t for t in twins if self.mean(a, t) > 1.1 * self.mean(b, t)]
+
+    def cell(self, name, twin):
+        """APE mean±std / TTR / MTR (reinits over seeds)."""
+        return "%.2f±%.2f / %.1f / %.1f (%d)" % (self.mean(name, twin), self.std(name, twin), self.mean(name, twin, 1),
+                                                 self.mean(name, twin, 2), self.reinits(name, [twin]))
+
+    def table(self, names, twins):
+        """Markdown table, one row per twin, one cell column per name, then an empty line."""
+        print("| twin | " + " | ".join(names) + " |")
+        print("|---|" + "---|" * len(names))
+        for t in twins:
+            print("| %s | " % t + " | ".join(self.cell(n, t) for n in names) + " |")
+        print()
+
+
+def targets_rule(runs, twins, preset, baseline, candidates, shown=()):
+    """Rounds 11 and 12: among `candidates` whose TTR saving is >= 15 % and MTR saving >= 35 % vs
+    `baseline`, the lowest mean APE change; adopted iff it is below the preset's and no more twins
+    are worse by > 10 %. `shown` are listed too but not eligible."""
+    names = [preset] + list(candidates) + list(shown)
+    print("## %s vs %s (APE cm mean±std / TTR / MTR (reinits))\n" % (preset, baseline))
+    runs.table([baseline] + names, twins)
+    cur = runs.change(preset, baseline, twins)
+    best = None
+    for n in names:
+        c, ttr, mtr = runs.change(n, baseline, twins), runs.change(n, baseline, twins, 1), runs.change(n, baseline, twins, 2)
+        w = runs.worse(n, baseline, twins)
+        print("%-8s APE %+.1f %%, TTR %+.1f %%, MTR %+.1f %%, worse > 10 %%: %s" % (n, c, ttr, mtr, w or "none"))
+        if n in candidates and ttr <= -15 and mtr <= -35 and (best is None or c < best[1]):
+            best = (n, c, len(w))
+    ok = best is not None and best[1] < cur and best[2] <= len(runs.worse(preset, baseline, twins))
+    print("candidate:", best, "-> adopt" if ok else "-> keep the current preset", "\n")
