@@ -9,7 +9,7 @@
                                             write an sbatch job-array script for the same job list
   sweep.py status SPEC|DIR                  finished / started / not started
   sweep.py merge DIR                        DIR/runs/* -> DIR/runs.csv
-  sweep.py tables DIR [--tables-dir D]      DIR/runs.csv -> Tables I-IV (Markdown + LaTeX) in DIR/tables
+  sweep.py tables DIR [--tables-dir D]      DIR/runs.csv -> Tables I-IV + per-twin tests (Markdown + LaTeX) in DIR/tables
   sweep.py plots DIR                        per-sequence plots of a table set into DIR/plots
   sweep.py summary DIR                      print a small Table II (APE, TTR, MTR, % change) of DIR/runs.csv
 

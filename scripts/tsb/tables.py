@@ -33,8 +33,12 @@ TIMING_STAGES = {"ts": [("ts_render", 1)], "aa": [("aa_render", 1)], "tracking":
 TIMING_CALLS = {"ts": [["ts_render"]], "aa": [["aa_render"]], "tracking": [["tracking"]],
                 "mapping": [["mapping", "initialization"]], "sean_forward": [["trigger_decide"]],
                 "sean_backprop": [["sean_train"], ["trigger_observe"]]}
-TABLE_FILES = {"table1": "table1_accuracy", "table2": "table2_trigger_rates", "table2b": "table2b_event_count",
-               "table3": "table3_ablation", "table4": "table4_operations"}
+TABLE_FILES = {"table1": "table1_accuracy", "table1s": "table1s_per_twin_tests", "table2": "table2_trigger_rates",
+               "table2b": "table2b_event_count", "table3": "table3_ablation", "table4": "table4_operations"}
+# Per-twin comparison (table1s): "worse" = APE RMS mean above (1 + WORSE_MARGIN) x the baseline's, the
+# per-twin condition of the SEAN issue; a test is called significant at p < ALPHA.
+WORSE_MARGIN = 0.10
+ALPHA = 0.05
 EVENT_COUNT_PAIRS = [("esvo", "ts-event-count"), ("esvo2", "aa-event-count")]
 EVENT_COUNT_HEADERS = {"esvo": "ESVO", "ts-event-count": "TS-EVENT-COUNT", "esvo2": "ESVO2 w/o IMU",
                        "aa-event-count": "AA-EVENT-COUNT"}
@@ -252,6 +256,94 @@ def table1(runs):
                     ["$^\\dagger$ES-PTAM: the paper's published numbers (not run here).",
                      "\\textit{paper}: THE-SEAN's Table I as printed.", "$^{*}$(n/K): a value for only n of the K seeds."])
     return md, tex, values
+
+
+# ----------------------------------------------------------------------------- per-twin tests
+
+
+def welch(a, b, alternative="two-sided"):
+    """Welch's unequal-variance t-test of mean(a) vs mean(b) (scipy.stats.ttest_ind, equal_var=False):
+    (t, df, p); p is NaN with fewer than 2 values per side or zero variance on both sides."""
+    from scipy import stats
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    if len(a) < 2 or len(b) < 2:
+        return math.nan, math.nan, math.nan
+    va, vb = a.var(ddof=1) / len(a), b.var(ddof=1) / len(b)
+    if va + vb == 0.0:
+        return math.nan, math.nan, math.nan
+    df = (va + vb) ** 2 / (va ** 2 / (len(a) - 1) + vb ** 2 / (len(b) - 1))
+    r = stats.ttest_ind(a, b, equal_var=False, alternative=alternative)
+    return float(r.statistic), float(df), float(r.pvalue)
+
+
+def fmt_p(p):
+    if not math.isfinite(p):
+        return "n/a"
+    return "<0.001" if p < 0.001 else "%.3f" % p
+
+
+def per_twin_tests(runs, pairs=None):
+    """[(baseline, method, seq, base Stat, method Stat, change %, p two-sided, p worse, verdict)] for the
+    sequences where both ran. p two-sided: Welch test of equal APE means; p worse: one-sided Welch test
+    of H1 mean(method) > (1 + WORSE_MARGIN) mean(baseline) (baseline seeds scaled by 1 + margin)."""
+    out = []
+    for b, m in pairs or paper.TABLE2_PAIRS:
+        for s in runs.sequences:
+            sb, sm = runs.stat(s, b, "ape"), runs.stat(s, m, "ape")
+            if sb.n == 0 or sm.n == 0:
+                continue
+            ch = pct_change(sm.mean, sb.mean)
+            _, _, p2 = welch(sm.values, sb.values)
+            _, _, pw = welch(sm.values, [(1.0 + WORSE_MARGIN) * x for x in sb.values], alternative="greater")
+            worse = math.isfinite(ch) and ch > 100.0 * WORSE_MARGIN
+            if worse:
+                verdict = "worse > %d %%, %s" % (round(100 * WORSE_MARGIN),
+                                                 "significant" if pw < ALPHA else "not significant")
+            elif math.isfinite(ch) and ch < 0 and p2 < ALPHA:
+                verdict = "better, significant"
+            elif math.isfinite(ch) and ch < 0:
+                verdict = "better, not significant"
+            else:
+                verdict = "within %d %%" % round(100 * WORSE_MARGIN)
+            out.append((b, m, s, sb, sm, ch, p2, pw, verdict))
+    return out
+
+
+def table1s(runs):
+    rows = per_twin_tests(runs)
+    header = ["Method", "vs", "Dataset", "Seq.", "baseline APE", "method APE", "change", "p (equal means)",
+              "p (worse > %d %%)" % round(100 * WORSE_MARGIN), "verdict"]
+    md_rows, tex_rows = [], []
+    for b, m, s, sb, sm, ch, p2, pw, verdict in rows:
+        cells = [paper.TABLE2_HEADERS.get(m, m), paper.TABLE2_HEADERS.get(b, b), runs.dataset(s), runs.paper_name(s),
+                 fmt_stat(sb), fmt_stat(sm), fmt_change(ch), fmt_p(p2), fmt_p(pw), verdict]
+        md_rows.append(cells)
+        tex_rows.append(tex_row(cells[:4] + [fmt_stat(sb, tex=True), fmt_stat(sm, tex=True), fmt_change(ch, tex=True),
+                                             fmt_p(p2).replace("<", "$<$"), fmt_p(pw).replace("<", "$<$"),
+                                             verdict.replace("%", "\\%").replace(">", "$>$")]))
+    counts = {}
+    for b, m, s, sb, sm, ch, p2, pw, verdict in rows:
+        c = counts.setdefault(m, {"twins": 0, "worse": 0, "worse_sig": 0, "better_sig": 0})
+        c["twins"] += 1
+        c["worse"] += verdict.startswith("worse")
+        c["worse_sig"] += verdict.startswith("worse") and verdict.endswith(" significant") and "not" not in verdict
+        c["better_sig"] += verdict == "better, significant"
+    summary = ["%s: %d twins, %d worse by > %d %% (%d of them significant at p < %.2f), %d significantly better"
+               % (paper.TABLE2_HEADERS.get(m, m), c["twins"], c["worse"], round(100 * WORSE_MARGIN), c["worse_sig"],
+                  ALPHA, c["better_sig"]) for m, c in counts.items()]
+    notes = ["APE RMS [cm], mean±std over seeds; change = 100 (method - baseline) / baseline of the seed means.",
+             "p (equal means): two-sided Welch t-test (unequal variances) of the seeds' APE; p (worse > %d %%): "
+             "one-sided Welch t-test of H1: mean(method) > %.2f x mean(baseline) (baseline seeds scaled)."
+             % (round(100 * WORSE_MARGIN), 1.0 + WORSE_MARGIN),
+             "Significant = p < %.2f. With 3 seeds the tests are weak: a \"not significant\" worse twin may still "
+             "be worse; n/a = fewer than 2 seeds with an APE, or no spread on either side." % ALPHA]
+    md = ("### Per-twin tests: THE-SEAN against its baseline, APE over seeds\n\n" + md_table(header, md_rows) + "\n"
+          + "\n".join("- " + n for n in summary + notes) + "\n")
+    tex = tex_table("Per-twin APE of THE-SEAN against its fixed-rate baseline, with Welch t-tests over seeds.",
+                    "tab:tsb-per-twin-tests", "llll" + "c" * 6, [tex_row(header).replace("%", "\\%")
+                                                                   .replace(">", "$>$")], [tex_rows],
+                    [n.replace("%", "\\%") for n in summary], star=True)
+    return md, tex, rows
 
 
 # ----------------------------------------------------------------------------- Table II
@@ -548,6 +640,7 @@ def build_all(runs_csv, out_dir, preamble=""):
     os.makedirs(out_dir, exist_ok=True)
     parts = {}
     parts["table1"] = table1(runs)[:2]
+    parts["table1s"] = table1s(runs)[:2]
     parts["table2"] = table2(runs)[:2]
     parts["table2b"] = table2b(runs)
     parts["table3"] = table3(runs)[:2]

@@ -1,6 +1,6 @@
 # Tests of the batch scripts (scripts/tsb, scripts/sweep.py, scripts/reproduce_tables.sh, plots).
 # Included from tests/CMakeLists.txt with add_subdirectory(scripts). They use Debian's
-# /usr/bin/python3 (python3-numpy, python3-yaml, python3-matplotlib). Exit code 77 = skipped (the
+# /usr/bin/python3 (python3-numpy, python3-scipy, python3-yaml, python3-matplotlib). Exit code 77 = skipped (the
 # end-to-end ones skip while the binary lacks `simulate` or `run`).
 set(TSB_PY /usr/bin/python3)
 set(TSB_SCRIPTS_SCRATCH ${CMAKE_BINARY_DIR}/test_scratch/scripts)

@@ -8,6 +8,8 @@ simple) code, not with tsb.tables, and compares with the numbers printed in the 
   - runs.csv: every row with status ok has a metrics.csv in its run folder with the same numbers;
     every run folder with metrics.csv is an ok row;
   - Table I: ESVO / ESVO2 / TS-THE-SEAN / AA-THE-SEAN APE RMS and STD (mean over seeds) per sequence;
+  - per-twin tests: means, change, Welch t-test p-values (t and df by the Welch-Satterthwaite formula
+    here, p from the t distribution) and the verdict of every THE-SEAN / baseline pair;
   - Table II: APE/TTR/MTR per sequence of the four methods and the printed % change;
   - Table II-b: the event-count baselines;
   - Table III: per dataset the ablation rows (mean over sequences, then over seeds);
@@ -24,7 +26,7 @@ import re
 import statistics
 import sys
 
-FILES = ["table1_accuracy", "table2_trigger_rates", "table2b_event_count", "table3_ablation", "table4_operations"]
+FILES = ["table1_accuracy", "table1s_per_twin_tests", "table2_trigger_rates", "table2b_event_count", "table3_ablation", "table4_operations"]
 DATASET = {"rpg": "RPG", "mvsec": "MVSEC", "dsec": "DSEC"}
 ABLATION = {("×", "×"): "aa-the-sean-sean-none", ("✓", "×"): "aa-the-sean-sean-map",
             ("×", "✓"): "aa-the-sean-sean-track", ("✓", "✓"): "aa-the-sean"}
@@ -122,6 +124,79 @@ def mean(v):
     return sum(v) / len(v) if v else math.nan
 
 
+def welch_p(a, b, one_sided):
+    """p of Welch's t-test of mean(a) vs mean(b) (one-sided: H1 mean(a) > mean(b)), NaN if undefined."""
+    from scipy import stats
+    if len(a) < 2 or len(b) < 2:
+        return math.nan
+    va, vb = statistics.variance(a) / len(a), statistics.variance(b) / len(b)
+    if va + vb == 0:
+        return math.nan
+    t = (statistics.fmean(a) - statistics.fmean(b)) / math.sqrt(va + vb)
+    df = (va + vb) ** 2 / (va ** 2 / (len(a) - 1) + vb ** 2 / (len(b) - 1))
+    return float(stats.t.sf(t, df)) if one_sided else float(2 * stats.t.sf(abs(t), df))
+
+
+def check_per_twin(path, val, by_paper, seqs):
+    tabs = parse_md_tables(path)
+    if len(tabs) != 1:
+        fail("%s: %d tables, want 1" % (path, len(tabs)))
+        return
+    hdr, rws = tabs[0]
+    names = {"TS-THE-SEAN": "ts-the-sean", "AA-THE-SEAN": "aa-the-sean", "ESVO": "esvo", "ESVO2 w/o IMU": "esvo2"}
+    want_rows = set()
+    for m, b in (("ts-the-sean", "esvo"), ("aa-the-sean", "esvo2")):
+        for s in seqs:
+            if [x for x in val(s, m, "ape_rms_cm") if math.isfinite(x)] and \
+                    [x for x in val(s, b, "ape_rms_cm") if math.isfinite(x)]:
+                want_rows.add((m, s))
+    got_rows = set()
+    for row in rws:
+        m, b, seq = names.get(row[0]), names.get(row[1]), by_paper.get(row[3])
+        if m is None or b is None or seq is None:
+            fail("per-twin tests: unknown row %s" % row[:4])
+            continue
+        got_rows.add((m, seq))
+        vm = [x for x in val(seq, m, "ape_rms_cm") if math.isfinite(x)]
+        vb = [x for x in val(seq, b, "ape_rms_cm") if math.isfinite(x)]
+        if not vm or not vb:
+            fail("per-twin tests %s %s: row without APE on both sides" % (row[0], row[3]))
+            continue
+        mm, mb = statistics.fmean(vm), statistics.fmean(vb)
+        for ci, want in ((4, mb), (5, mm)):
+            if first_number(row[ci]) is None or not close(first_number(row[ci]), want, 1):
+                fail("per-twin tests %s %s: cell %s, runs.csv mean %.3f" % (row[0], row[3], row[ci], want))
+        ch = 100 * (mm - mb) / mb
+        c = change_of("(" + row[6] + ")")
+        if c is None or abs(c - ch) > (0.5 if abs(ch) >= 9.95 else 0.05) + 1e-6:
+            fail("per-twin tests %s %s: change %s, expected %.2f%%" % (row[0], row[3], row[6], ch))
+        p2 = welch_p(vm, vb, False)
+        pw = welch_p(vm, [1.1 * x for x in vb], True)
+        for ci, p in ((7, p2), (8, pw)):
+            cell = row[ci]
+            if math.isnan(p):
+                ok_cell = cell == "n/a"
+            elif cell == "<0.001":
+                ok_cell = p < 0.001
+            else:
+                try:
+                    ok_cell = abs(float(cell) - p) <= 0.0005 + 1e-9
+                except ValueError:
+                    ok_cell = False
+            if not ok_cell:
+                fail("per-twin tests %s %s: p cell %s, expected %.4f" % (row[0], row[3], cell, p))
+        if ch > 10:
+            verdict = "worse > 10 %%, %s" % ("significant" if pw < 0.05 else "not significant")
+        elif ch < 0:
+            verdict = "better, %s" % ("significant" if p2 < 0.05 else "not significant")
+        else:
+            verdict = "within 10 %"
+        if row[9] != verdict:
+            fail("per-twin tests %s %s: verdict '%s', expected '%s'" % (row[0], row[3], row[9], verdict))
+    if got_rows != want_rows:
+        fail("per-twin tests: rows %s missing, %s extra" % (sorted(want_rows - got_rows), sorted(got_rows - want_rows)))
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("results")
@@ -205,6 +280,9 @@ def main():
         fail("Table I: sequences %s missing" % sorted(set(seqs) - seen))
     if "ES-PTAM RMS" not in h1:
         fail("Table I: no ES-PTAM column")
+
+    # Per-twin tests.
+    check_per_twin(os.path.join(tdir, "table1s_per_twin_tests.md"), val, by_paper, seqs)
 
     # Table II and II-b.
     def check_pairs(path, pairs, label):
@@ -371,8 +449,8 @@ def main():
     if failures:
         print("check_tables: %d failure(s)" % len(failures))
         return 1
-    print("check_tables: ok (%d runs, %d sequences, %d seed(s); 5 tables, Markdown + LaTeX)" % (len(ok), len(seqs),
-                                                                                             len(seeds)))
+    print("check_tables: ok (%d runs, %d sequences, %d seed(s); %d tables, Markdown + LaTeX)" % (
+        len(ok), len(seqs), len(seeds), len(FILES)))
     return 0
 
 

@@ -150,6 +150,59 @@ class Formatting(unittest.TestCase):
         self.assertEqual(tables.fmt_stat(tables.Stat([], 0)), "–")
 
 
+class PerTwinTests(unittest.TestCase):
+    """tables.welch / per_twin_tests against hand-computed Welch statistics and known verdicts."""
+
+    def test_welch_statistic_and_df_by_hand(self):
+        # a, b: means 2.1 / 1.1, sample variances 0.01 each, 3 values: se^2 = 0.01/3 + 0.01/3,
+        # t = 1 / sqrt(0.02/3) = 12.247, Welch df = (0.02/3)^2 / (2 (0.01/3)^2 / 2) = 4.
+        t, df, p = tables.welch([2.0, 2.1, 2.2], [1.0, 1.1, 1.2])
+        self.assertAlmostEqual(t, 1.0 / math.sqrt(0.02 / 3.0), places=9)
+        self.assertAlmostEqual(df, 4.0, places=9)
+        # Two-sided p for t = 12.25 with 4 dof lies between the tabulated 0.001 (t = 8.610) and
+        # 0.0001 (t = 15.544) critical values.
+        self.assertTrue(1e-4 < p < 1e-3, p)
+        _, _, p1 = tables.welch([2.0, 2.1, 2.2], [1.0, 1.1, 1.2], alternative="greater")
+        self.assertAlmostEqual(p1, p / 2.0, places=12)
+        _, _, pl = tables.welch([1.0, 1.1, 1.2], [2.0, 2.1, 2.2], alternative="greater")
+        self.assertAlmostEqual(pl, 1.0 - p / 2.0, places=12)
+        # Unequal variances and sizes: df from the Welch-Satterthwaite formula.
+        a, b = [1.0, 2.0, 4.0, 7.0], [3.0, 3.5]
+        va, vb = np.var(a, ddof=1) / 4, np.var(b, ddof=1) / 2
+        t, df, _ = tables.welch(a, b)
+        self.assertAlmostEqual(t, (np.mean(a) - np.mean(b)) / math.sqrt(va + vb), places=12)
+        self.assertAlmostEqual(df, (va + vb) ** 2 / (va ** 2 / 3 + vb ** 2 / 1), places=12)
+        for degenerate in (([1.0], [1.0, 2.0]), ([1.0, 1.0], [2.0, 2.0])):
+            self.assertTrue(all(math.isnan(x) for x in tables.welch(*degenerate)), degenerate)
+
+    def test_verdicts(self):
+        tmp = tempfile.mkdtemp(prefix="tsb_pertwin_")
+        self.addCleanup(shutil.rmtree, tmp, True)
+        path = os.path.join(tmp, "runs.csv")
+        cols = ["job_id", "sequence", "variant", "seed", "status", "run_dir", "ape_rms_cm", "ape_std_cm", "ttr_pct",
+                "mtr_pct", "dataset", "paper_name"]
+        ape = {("rpg_box", "esvo"): [1.0, 1.1, 1.2], ("rpg_box", "ts-the-sean"): [2.0, 2.1, 2.2],   # worse, clear
+               ("rpg_bin", "esvo"): [1.0, 1.1, 1.2], ("rpg_bin", "ts-the-sean"): [0.6, 2.2, 1.2],   # +21 %, noisy
+               ("rpg_desk", "esvo"): [1.0, 1.1, 1.2], ("rpg_desk", "ts-the-sean"): [0.5, 0.55, 0.6],  # better
+               ("rpg_monitor", "esvo"): [1.0, 1.1, 1.2], ("rpg_monitor", "ts-the-sean"): [1.1, 1.15, 1.2]}
+        rows = []
+        for (seq, var), vals in ape.items():
+            for k, v in enumerate(vals):
+                rows.append(["%s__%s__s%d" % (seq, var, k), seq, var, str(k), "ok", "runs/x", repr(v), "0.1", "99",
+                             "20", "rpg", seq[4:]])
+        with open(path, "w") as f:
+            f.write(",".join(cols) + "\n" + "".join(",".join(r) + "\n" for r in rows))
+        got = {s: v for b, m, s, *_, v in tables.per_twin_tests(tables.Runs(path), [("esvo", "ts-the-sean")])}
+        self.assertEqual(got["rpg_box"], "worse > 10 %, significant")
+        self.assertEqual(got["rpg_bin"], "worse > 10 %, not significant")
+        self.assertEqual(got["rpg_desk"], "better, significant")
+        self.assertEqual(got["rpg_monitor"], "within 10 %")
+        md, tex, _ = tables.table1s(tables.Runs(path))
+        self.assertIn("TS-THE-SEAN: 4 twins, 2 worse by > 10 % (1 of them significant at p < 0.05), "
+                      "1 significantly better", md)
+        self.assertIn("\\label{tab:tsb-per-twin-tests}", tex)
+
+
 class Ape(unittest.TestCase):
     @unittest.skipUnless(os.path.isdir(GOLDEN), "APE goldens not found at %s" % GOLDEN)
     def test_evo_goldens(self):
@@ -364,6 +417,25 @@ class TablesAndPlots(unittest.TestCase):
         os.remove(os.path.join(bad, "tables", "table4_operations.md"))
         r = self.check(bad)
         self.assertIn("missing or empty", r.stdout)
+
+    def test_checker_detects_a_wrong_per_twin_cell(self):
+        for what in ("verdict", "p"):
+            bad = os.path.join(self.tmp, "bad_pt_" + what)
+            shutil.copytree(self.out, bad, symlinks=True)
+            p = os.path.join(bad, "tables", "table1s_per_twin_tests.md")
+            md = open(p, encoding="utf-8").read()
+            rows = [ln for ln in md.splitlines() if ln.startswith("| TS-THE-SEAN |")]
+            self.assertTrue(rows)
+            cells = rows[0].split(" | ")
+            if what == "verdict":
+                cells[-1] = ("within 10 % |" if not cells[-1].startswith("within") else "better, significant |")
+            else:
+                cells[7] = "0.999" if cells[7] != "0.999" else "0.001"
+            md = md.replace(rows[0], " | ".join(cells), 1)
+            open(p, "w", encoding="utf-8").write(md)
+            r = self.check(bad)
+            self.assertEqual(r.returncode, 1, r.stdout)
+            self.assertIn("per-twin tests TS-THE-SEAN", r.stdout)
 
     def test_missing_ops_is_reported(self):
         tmp = tempfile.mkdtemp(prefix="tsb_noops_")
