@@ -44,7 +44,8 @@ CommandFn AddRunCommand(CLI::App& app) {
   sub->add_option("--out", a->out, "output directory (required unless --print-config)");
   sub->add_option("--config", a->configs, "YAML overlay(s) of the resolved options (strict keys)");
   sub->add_option("--set", a->sets, "single override key.path=value (e.g. mapping.bm_zncc_threshold=0.2)");
-  sub->add_option("--sean", a->sean, "which decisions SEAN takes: both|map|track|none (ablation, Table III)");
+  sub->add_option("--sean", a->sean, "which decisions SEAN takes: both|map|track|none (ablation, Table III)")
+      ->check(CLI::IsMember({"both", "map", "track", "none"}));
   sub->add_option("--gt", a->gt, "ground truth TUM file (T_world_left); default: the dataset's or twin's own");
   sub->add_option("--calib", a->calib, "calibration override (cam_to_cam.yaml, camchain yaml, or folder with left/right.yaml)");
   sub->add_option("--format", a->format, "auto|dsec|mvsec|rpg")->capture_default_str();
@@ -97,6 +98,10 @@ CommandFn AddRunCommand(CLI::App& app) {
     std::vector<std::string> sets = a->sets;
     if (!a->sean.empty()) sets.insert(sets.begin(), "trigger.sean_scope=" + a->sean);
     const ResolvedConfig cfg = ResolveRunOptions(a->method, DatasetFamily(seq.format), a->configs, sets);
+    TSB_ENSURE(a->sean.empty() || cfg.options.trigger.policy == PolicyKind::kSean, UsageError,
+               "--sean {} has no effect: method '{}' uses the trigger policy '{}'; --sean needs a SEAN method "
+               "(ts-the-sean, aa-the-sean) or trigger.policy=sean",
+               a->sean, a->method, EnumToString(cfg.options.trigger.policy, PolicyKindNames()));
 
     RunControl control;
     control.threads = a->threads;

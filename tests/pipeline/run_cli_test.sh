@@ -21,7 +21,8 @@
 #                                            check of the clouds: tests/eval/map_export_test.cpp)
 #   run_cli_test.sh BIN SCRATCH prior_cap    tracking.prior_max_extrapolation_ms 10: a fixed-rate run
 #                                            is byte-identical, a run that skips ticks differs
-#   run_cli_test.sh BIN SCRATCH print_config --print-config prints the run's config.yaml and writes nothing
+#   run_cli_test.sh BIN SCRATCH print_config --print-config prints the run's config.yaml and writes nothing;
+#                                            bad --sean uses exit 2 naming the option
 # The twin: 1 s of the demo preset (rpg_box, 240x180), clean sensor, contrast 0.4 instead of 0.2
 # (half the events, to keep the test short). Bounds (loose but meaningful, not tuned to the
 # result): after the SGM initialisation ESVO must track the whole second without loss
@@ -263,6 +264,17 @@ EOF
     set -e
     [[ $rc -eq 2 ]] || fail "run without --out: exit $rc, expected 2"
     [[ $msg == *"--out is required"* ]] || fail "run without --out: $msg"
+    # --sean: a value outside both|map|track|none, or a method without a SEAN policy, exits 2 with
+    # the option named and writes nothing.
+    set +e
+    msg=$("$BIN" run "$TWIN" --method aa-the-sean --sean maybe --out "$SCRATCH/pc_bad1" 2>&1); rc=$?
+    set -e
+    [[ $rc -eq 2 && $msg == *"--sean"*"both,map,track,none"* ]] || fail "--sean maybe: exit $rc, $msg"
+    set +e
+    msg=$("$BIN" run "$TWIN" --method esvo --sean map --out "$SCRATCH/pc_bad2" 2>&1); rc=$?
+    set -e
+    [[ $rc -eq 2 && $msg == *"--sean map has no effect"*"'esvo'"* ]] || fail "--sean with esvo: exit $rc, $msg"
+    [[ ! -e $SCRATCH/pc_bad1 && ! -e $SCRATCH/pc_bad2 ]] || fail "a refused --sean created its output folder"
     ;;
   *) fail "unknown mode $MODE" ;;
 esac
