@@ -153,8 +153,9 @@ CommandFn AddRunCommand(CLI::App& app) {
       std::fputs(config_yaml.c_str(), stdout);
       return 0;
     }
+    // Every output is written to a temporary file and renamed into --out only after the run has
+    // completed (config.yaml included): a run that fails leaves an earlier run's folder as it was.
     MakeDirs(a->out);
-    WriteFileAtomic(JoinPath(a->out, "config.yaml"), config_yaml);
     DecisionsCsvWriter decisions(JoinPath(a->out, "decisions.csv"));
     control.on_tick = [&decisions](const TickRecord& r) { decisions.Write(r); };
     std::unique_ptr<MapExporter> maps;
@@ -164,10 +165,11 @@ CommandFn AddRunCommand(CLI::App& app) {
       control.on_map = [&maps](const ReferenceMap& m, const TimeSurfaceFrame* ts) { maps->Add(m, ts); };
     }
     const RunSummary summary = RunPipeline(seq, cfg.options, control);
+    const RunMetrics m = ComputeRunMetrics(seq_name, cfg.options.method, summary, seq.gt, ApeOptions{});
+
+    WriteFileAtomic(JoinPath(a->out, "config.yaml"), config_yaml);
     decisions.Commit();
     if (maps) maps->Commit();
-
-    const RunMetrics m = ComputeRunMetrics(seq_name, cfg.options.method, summary, seq.gt, ApeOptions{});
     WriteTum(JoinPath(a->out, "trajectory.txt"), summary.trajectory_left);
     if (seq.gt.has_value()) {
       // The ground truth the APE was computed against, over the processed span (+-1 s), for plots.

@@ -1,5 +1,7 @@
 #include "the_sean/eval/map_export.hpp"
 
+#include <filesystem>
+
 #include <fmt/format.h>
 
 #include <opencv2/imgcodecs.hpp>
@@ -81,10 +83,39 @@ void MapExporter::SetOverlay(const Mat34& P_left, double inv_depth_min, double i
   overlay_ = Overlay{P_left, inv_depth_min, inv_depth_max};
 }
 
-MapExporter::MapExporter(const std::string& dir, int every)
-    : dir_(dir), every_(every), index_(JoinPath(dir, "maps.csv")) {
+namespace {
+/// The staging folder of `dir`, emptied first (a crashed earlier run may have left it).
+std::string FreshStaging(const std::string& dir, int every) {
   TSB_ENSURE(every >= 1, UsageError, "--maps-every must be >= 1, got {}", every);
+  const std::string staging = dir + ".partial";
+  std::error_code ec;
+  std::filesystem::remove_all(staging, ec);
+  TSB_ENSURE(!ec, IoError, "cannot clear '{}': {}", staging, ec.message());
+  MakeDirs(staging);
+  return staging;
+}
+}  // namespace
+
+MapExporter::MapExporter(const std::string& dir, int every)
+    : final_dir_(dir), dir_(FreshStaging(dir, every)), every_(every), index_(JoinPath(dir_, "maps.csv")) {
   index_.Write("index,t,points,file,tx,ty,tz,qx,qy,qz,qw\n");
+}
+
+MapExporter::~MapExporter() {
+  if (committed_) return;
+  std::error_code ec;
+  std::filesystem::remove_all(dir_, ec);  // a failed run: nothing of it is published
+}
+
+void MapExporter::Commit() {
+  if (committed_) return;
+  index_.Commit();
+  std::error_code ec;
+  std::filesystem::remove_all(final_dir_, ec);  // the maps of an earlier run in the same folder
+  TSB_ENSURE(!ec, IoError, "cannot replace '{}': {}", final_dir_, ec.message());
+  std::filesystem::rename(dir_, final_dir_, ec);
+  TSB_ENSURE(!ec, IoError, "cannot publish the maps '{}' as '{}': {}", dir_, final_dir_, ec.message());
+  committed_ = true;
 }
 
 void MapExporter::Add(const ReferenceMap& map, const TimeSurfaceFrame* ts) {

@@ -146,17 +146,48 @@ TEST(MapExport, EveryKthMapAndIndexOnlyOnCommit) {
     EXPECT_EQ(ReadMapPly(out + "/" + rows[r].file).size(), 3u);
   }
   EXPECT_FALSE(FileExists(out + "/map_000001.ply"));
-  // An exporter destroyed without Commit (a failed run) leaves no index and no temporary file.
+  EXPECT_FALSE(DirExists(out + ".partial"));
+  // An exporter destroyed without Commit (a failed run) publishes nothing and leaves no staging folder.
   const std::string out2 = dir / "failed";
   {
     MapExporter ex(out2, 1);
     ex.Add(HandMap(1, 0.0));
+    EXPECT_FALSE(DirExists(out2));  // staged until Commit
   }
-  EXPECT_FALSE(FileExists(out2 + "/maps.csv"));
-  int files = 0;
-  for (const auto& e : std::filesystem::directory_iterator(out2)) files += e.path().filename() == "map_000000.ply" ? 0 : 1;
-  EXPECT_EQ(files, 0) << "temporary files left in " << out2;
+  EXPECT_FALSE(DirExists(out2));
+  EXPECT_FALSE(DirExists(out2 + ".partial"));
   EXPECT_THROW(MapExporter(dir / "bad", 0), UsageError);
+}
+
+// A failed run leaves the maps of an earlier run in the same folder as they were; a completed run
+// replaces them as a whole (no file of the earlier run is left beside the new ones).
+TEST(MapExport, EarlierMapsAreKeptByAFailedRunAndReplacedByACompletedOne) {
+  testing::TempDir dir("map_replace");
+  const std::string out = dir / "maps";
+  {
+    MapExporter ex(out, 1);
+    for (int k = 0; k < 3; ++k) ex.Add(HandMap(1'000'000'000 + k * 10'000'000LL, 0.1 * k));
+    ex.Commit();
+  }
+  const std::string index_before = ReadFile(out + "/maps.csv");
+  const std::string ply2_before = ReadFile(out + "/map_000002.ply");
+  {
+    MapExporter ex(out, 1);
+    ex.Add(HandMap(5'000'000'000, 0.7));  // different pose: a different map_000000.ply
+  }  // no Commit
+  EXPECT_EQ(ReadFile(out + "/maps.csv"), index_before);
+  EXPECT_EQ(ReadFile(out + "/map_000002.ply"), ply2_before);
+  EXPECT_FALSE(DirExists(out + ".partial"));
+  {
+    MapExporter ex(out, 1);
+    ex.Add(HandMap(5'000'000'000, 0.7));
+    ex.Commit();
+  }
+  const std::vector<IndexRow> rows = ReadIndex(out + "/maps.csv");
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].t, "5.000000000");
+  EXPECT_FALSE(FileExists(out + "/map_000002.ply"));  // the earlier run's file is gone
+  EXPECT_TRUE(FileExists(out + "/map_000000.ply"));
 }
 
 TEST(MapExport, OverlayDrawsEachPointInTheJetColourOfItsInverseDepthOverTheTimeSurface) {

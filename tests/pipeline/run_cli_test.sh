@@ -23,6 +23,8 @@
 #                                            is byte-identical, a run that skips ticks differs
 #   run_cli_test.sh BIN SCRATCH print_config --print-config prints the run's config.yaml and writes nothing;
 #                                            bad --sean uses exit 2 naming the option
+#   run_cli_test.sh BIN SCRATCH failed_run   a run that fails mid-way leaves an earlier run's --out
+#                                            folder byte-identical
 # The twin: 1 s of the demo preset (rpg_box, 240x180), clean sensor, contrast 0.4 instead of 0.2
 # (half the events, to keep the test short). Bounds (loose but meaningful, not tuned to the
 # result): after the SGM initialisation ESVO must track the whole second without loss
@@ -275,6 +277,29 @@ EOF
     set -e
     [[ $rc -eq 2 && $msg == *"--sean map has no effect"*"'esvo'"* ]] || fail "--sean with esvo: exit $rc, $msg"
     [[ ! -e $SCRATCH/pc_bad1 && ! -e $SCRATCH/pc_bad2 ]] || fail "a refused --sean created its output folder"
+    ;;
+  failed_run)
+    # A run that fails (here: a truncated event file, found mid-run) leaves the results of an
+    # earlier run in the same --out exactly as they were: no file changed, none added (config.yaml,
+    # maps/ and their staging folder included).
+    [[ -f $TWIN/twin.yaml ]] || fail "no twin (fixture pipeline_twin did not run)"
+    out=$SCRATCH/fr_out
+    rm -rf "$out" "$SCRATCH/fr_twin"
+    "$BIN" run "$TWIN" --method esvo --quiet --duration 0.4 --out "$out" > /dev/null || fail "first run"
+    (cd "$out" && find . -type f | sort | xargs md5sum) > "$SCRATCH/fr_before.txt"
+    cp -r "$TWIN" "$SCRATCH/fr_twin"
+    size=$(stat -c %s "$SCRATCH/fr_twin/events_left.txt")
+    truncate -s $((size / 3)) "$SCRATCH/fr_twin/events_left.txt"
+    printf "1518" >> "$SCRATCH/fr_twin/events_left.txt"  # a broken last line wherever the cut fell
+    set +e
+    msg=$("$BIN" run "$SCRATCH/fr_twin" --method aa-the-sean --quiet --save-maps --out "$out" 2>&1); rc=$?
+    set -e
+    [[ $rc -eq 1 ]] || fail "run on the truncated twin: exit $rc, expected 1 ($msg)"
+    [[ $(grep -c "error:" <<< "$msg") -eq 1 ]] || fail "expected one error line, got: $msg"
+    (cd "$out" && find . -type f | sort | xargs md5sum) > "$SCRATCH/fr_after.txt"
+    diff "$SCRATCH/fr_before.txt" "$SCRATCH/fr_after.txt" || fail "the failed run changed the earlier results"
+    [[ ! -e $out/maps && ! -e $out/maps.partial ]] || fail "the failed run left maps"
+    rm -rf "$SCRATCH/fr_twin"
     ;;
   *) fail "unknown mode $MODE" ;;
 esac

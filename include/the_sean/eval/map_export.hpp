@@ -12,8 +12,10 @@
 ///   inv_depth_sigma (float) sqrt(sigma^2 of rho) [1/m];
 ///   age (int)             ESVO fusion count.
 /// `<dir>/maps.csv` lists them: `index,t,points,file,tx,ty,tz,qx,qy,qz,qw` with T_world_ref in TUM
-/// order (translation [m], unit quaternion, qw >= 0) and t in seconds. Each file is written
-/// atomically; maps.csv appears on Commit() only, so a failed run leaves no index.
+/// order (translation [m], unit quaternion, qw >= 0) and t in seconds. The files are written into
+/// `<dir>.partial` while the run goes on and the whole folder replaces `<dir>` on Commit() (the
+/// maps of an earlier run in it are removed then); an exporter destroyed without Commit (a failed
+/// run) removes `<dir>.partial` and leaves `<dir>` as it was.
 ///
 /// With an overlay camera set (SetOverlay), each exported map also gets `map_<index>.png`: the left
 /// rectified time surface the map was built from, in grey, with every map point drawn at its
@@ -42,20 +44,24 @@ cv::Mat MapOverlay(const ReferenceMap& map, const cv::Mat& ts, const Mat34& P_le
 
 class MapExporter {
  public:
-  /// Writes every `every`-th map (1 = all, >= 1) into `dir` (created if missing).
+  /// Writes every `every`-th map (1 = all, >= 1), published as `dir` on Commit().
   MapExporter(const std::string& dir, int every);
+  ~MapExporter();
+  MapExporter(const MapExporter&) = delete;
+  MapExporter& operator=(const MapExporter&) = delete;
   /// Also write the PNG overlay of every exported map (inverse-depth colour range [min, max] 1/m).
   void SetOverlay(const Mat34& P_left, double inv_depth_min, double inv_depth_max);
   /// Counts the map; writes it if its count is 1, 1 + every, 1 + 2 every, ... (and its overlay when
   /// one is set and `ts` is given).
   void Add(const ReferenceMap& map, const TimeSurfaceFrame* ts = nullptr);
-  /// Publishes maps.csv.
-  void Commit() { index_.Commit(); }
+  /// Publishes maps.csv and the folder (replacing an existing `dir`).
+  void Commit();
   int64_t seen() const { return seen_; }
   int64_t written() const { return written_; }
 
  private:
-  std::string dir_;
+  std::string final_dir_, dir_;  // dir_ = final_dir_ + ".partial" until Commit
+  bool committed_ = false;
   int every_;
   int64_t seen_ = 0, written_ = 0;
   struct Overlay {
