@@ -42,7 +42,10 @@ add_compile_definitions(EIGEN_DONT_PARALLELIZE $<$<CONFIG:Debug>:EIGEN_INITIALIZ
 # ---------------------------------------------------------------------------
 find_package(Threads REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc calib3d imgcodecs)
+# No imgcodecs: Debian's build links it against GDAL, poppler, GDCM, ... (~140 libraries, 45 MB of
+# resident memory and 0.16 s at every start). PNG overlays are written with libpng instead.
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc calib3d)
+find_package(PNG REQUIRED)
 find_package(Ceres REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(yaml-cpp REQUIRED)

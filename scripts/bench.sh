@@ -115,7 +115,9 @@ S = list(csv.DictReader(open(stages)))
 def target(twin):
     return 0.2 if "dsec" in twin else 1.0
 out = []
-out.append("# Whole-run performance of the fixed-rate pipelines\n")
+methods = list(dict.fromkeys(r["method"] for r in R))
+fixed = set(methods) <= {"esvo", "esvo2"}
+out.append("# Whole-run performance of %s\n" % ("the fixed-rate pipelines" if fixed else ", ".join(methods)))
 out.append("Machine: %s, %s logical CPUs (`nproc`), load average %s before and %s after the runs "
            "(1/5/15 min; the machine is shared, so wall-clock RTF is pessimistic: RTF (CPU) = sequence s / "
            "(user + sys) s is the load-independent figure when threads = 1 worth of CPU is available)." %

@@ -8,7 +8,7 @@ PACKAGES=(
   build-essential cmake pkg-config git
   libeigen3-dev libopencv-dev libceres-dev
   libhdf5-dev hdf5-tools hdf5-filter-plugin-blosc-serial
-  libyaml-cpp-dev libfmt-dev libcli11-dev
+  libyaml-cpp-dev libfmt-dev libcli11-dev libpng-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-numpy python3-scipy python3-h5py python3-hdf5plugin python3-yaml python3-matplotlib
   parallel time

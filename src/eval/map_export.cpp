@@ -1,15 +1,14 @@
 #include "the_sean/eval/map_export.hpp"
 
-#include <filesystem>
-
 #include <fmt/format.h>
+#include <png.h>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 
 #include "the_sean/geometry/trajectory.hpp"
 #include "the_sean/util/error.hpp"
@@ -77,6 +76,30 @@ cv::Mat MapOverlay(const ReferenceMap& map, const cv::Mat& ts, const Mat34& P_le
   return out;
 }
 
+std::string EncodePng(const cv::Mat& image) {
+  TSB_ENSURE(!image.empty() && (image.type() == CV_8UC1 || image.type() == CV_8UC3), InternalError,
+             "PNG: expected a non-empty CV_8UC1 or CV_8UC3 image, got type {} of {}x{}", image.type(), image.cols,
+             image.rows);
+  const cv::Mat src = image.isContinuous() ? image : image.clone();
+  png_image png;
+  std::memset(&png, 0, sizeof(png));
+  png.version = PNG_IMAGE_VERSION;
+  png.width = static_cast<png_uint_32>(src.cols);
+  png.height = static_cast<png_uint_32>(src.rows);
+  png.format = src.channels() == 3 ? PNG_FORMAT_BGR : PNG_FORMAT_GRAY;
+  const png_int_32 stride = static_cast<png_int_32>(src.step[0]);
+  png_alloc_size_t size = 0;
+  // Size query, then the encoding into a buffer of that size (libpng's simplified write API).
+  TSB_ENSURE(png_image_write_to_memory(&png, nullptr, &size, 0, src.data, stride, nullptr) != 0 && size > 0, IoError,
+             "PNG: cannot encode a {}x{} image: {}", src.cols, src.rows, png.message);
+  std::string out(size, '\0');
+  TSB_ENSURE(png_image_write_to_memory(&png, out.data(), &size, 0, src.data, stride, nullptr) != 0, IoError,
+             "PNG: cannot encode a {}x{} image: {}", src.cols, src.rows, png.message);
+  out.resize(size);
+  png_image_free(&png);
+  return out;
+}
+
 void MapExporter::SetOverlay(const Mat34& P_left, double inv_depth_min, double inv_depth_max) {
   TSB_ENSURE(inv_depth_max > inv_depth_min, ConfigError, "map overlay: inverse depth range [{}, {}] is empty",
              inv_depth_min, inv_depth_max);
@@ -124,12 +147,8 @@ void MapExporter::Add(const ReferenceMap& map, const TimeSurfaceFrame* ts) {
   const std::string file = fmt::format("map_{:06d}.ply", seen_ - 1);
   WriteFileAtomic(JoinPath(dir_, file), MapPly(map));
   if (overlay_ && ts != nullptr && !ts->ts_left.empty()) {
-    std::vector<uchar> png;
-    TSB_ENSURE(cv::imencode(".png", MapOverlay(map, ts->ts_left, overlay_->P_left, overlay_->rho_min, overlay_->rho_max),
-                            png),
-               IoError, "cannot encode the overlay of map {}", seen_ - 1);
     WriteFileAtomic(JoinPath(dir_, fmt::format("map_{:06d}.png", seen_ - 1)),
-                    std::string(reinterpret_cast<const char*>(png.data()), png.size()));
+                    EncodePng(MapOverlay(map, ts->ts_left, overlay_->P_left, overlay_->rho_min, overlay_->rho_max)));
   }
   index_.Write(fmt::format("{},{},{},{},{}\n", seen_ - 1, FormatStampSec(map.t_ns), map.points_ref.size(), file,
                            FormatTumPose(map.T_world_ref, ',')));

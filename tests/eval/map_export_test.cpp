@@ -2,6 +2,8 @@
 // atomic index, and on a simulated twin the exported clouds against the twin's exact depth.
 #include "the_sean/eval/map_export.hpp"
 
+#include <png.h>
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -188,6 +190,50 @@ TEST(MapExport, EarlierMapsAreKeptByAFailedRunAndReplacedByACompletedOne) {
   EXPECT_EQ(rows[0].t, "5.000000000");
   EXPECT_FALSE(FileExists(out + "/map_000002.ply"));  // the earlier run's file is gone
   EXPECT_TRUE(FileExists(out + "/map_000000.ply"));
+}
+
+/// Decodes PNG bytes with libpng's read API into an 8-bit image of `channels` (BGR for 3).
+cv::Mat DecodePng(const std::string& bytes, int channels, png_uint_32* width = nullptr) {
+  png_image png;
+  std::memset(&png, 0, sizeof(png));
+  png.version = PNG_IMAGE_VERSION;
+  if (png_image_begin_read_from_memory(&png, bytes.data(), bytes.size()) == 0) return {};
+  if (width != nullptr) *width = png.width;
+  png.format = channels == 3 ? PNG_FORMAT_BGR : PNG_FORMAT_GRAY;
+  cv::Mat out(static_cast<int>(png.height), static_cast<int>(png.width), channels == 3 ? CV_8UC3 : CV_8UC1);
+  if (png_image_finish_read(&png, nullptr, out.data, static_cast<png_int_32>(out.step[0]), nullptr) == 0) return {};
+  return out;
+}
+
+// The PNG encoder is lossless: random BGR and grey images (odd sizes, a non-continuous ROI) decode
+// to the same bytes; the file starts with the PNG signature and its IHDR names the size and
+// colour type (2 = RGB, 0 = grey).
+TEST(MapExport, PngEncodingIsLosslessAndWellFormed) {
+  cv::Mat bgr(37, 53, CV_8UC3), grey(41, 29, CV_8UC1);
+  cv::randu(bgr, 0, 256);
+  cv::randu(grey, 0, 256);
+  const cv::Mat roi = bgr(cv::Rect(3, 2, 40, 30));  // not continuous
+  for (const cv::Mat* m : {static_cast<const cv::Mat*>(&bgr), static_cast<const cv::Mat*>(&grey), &roi}) {
+    const std::string png = EncodePng(*m);
+    ASSERT_GT(png.size(), 33u);
+    EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+    EXPECT_EQ(png.substr(12, 4), "IHDR");
+    const auto be32 = [&](std::size_t o) {
+      return (uint32_t(uint8_t(png[o])) << 24) | (uint32_t(uint8_t(png[o + 1])) << 16) |
+             (uint32_t(uint8_t(png[o + 2])) << 8) | uint32_t(uint8_t(png[o + 3]));
+    };
+    EXPECT_EQ(be32(16), static_cast<uint32_t>(m->cols));
+    EXPECT_EQ(be32(20), static_cast<uint32_t>(m->rows));
+    EXPECT_EQ(static_cast<int>(png[25]), m->channels() == 3 ? 2 : 0);
+    const cv::Mat back = DecodePng(png, m->channels());
+    ASSERT_EQ(back.size(), m->size());
+    EXPECT_EQ(cv::norm(back, *m, cv::NORM_INF), 0.0);
+  }
+  // The channel order is BGR in and out: a pure-blue pixel stays blue.
+  cv::Mat blue(1, 1, CV_8UC3, cv::Scalar(255, 0, 0));
+  const cv::Mat b = DecodePng(EncodePng(blue), 3);
+  EXPECT_EQ(b.at<cv::Vec3b>(0, 0), cv::Vec3b(255, 0, 0));
+  EXPECT_THROW(EncodePng(cv::Mat(4, 4, CV_32F)), InternalError);
 }
 
 TEST(MapExport, OverlayDrawsEachPointInTheJetColourOfItsInverseDepthOverTheTimeSurface) {

@@ -42,6 +42,10 @@ std::string MapPly(const ReferenceMap& map);
 cv::Mat MapOverlay(const ReferenceMap& map, const cv::Mat& ts, const Mat34& P_left, double inv_depth_min,
                    double inv_depth_max);
 
+/// PNG file bytes of an 8-bit image (CV_8UC1 grey, or CV_8UC3 in OpenCV's BGR order), lossless
+/// (libpng's simplified API; OpenCV's imgcodecs is not linked).
+std::string EncodePng(const cv::Mat& image);
+
 class MapExporter {
  public:
   /// Writes every `every`-th map (1 = all, >= 1), published as `dir` on Commit().

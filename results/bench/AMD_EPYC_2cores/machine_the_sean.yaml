@@ -1,0 +1,5 @@
+cpu: "AMD EPYC"
+cores: 2
+memory_gib: 23.5
+date: 2026-12-15T18:07:11Z
+commit: acd62ba
