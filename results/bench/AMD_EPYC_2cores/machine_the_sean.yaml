@@ -1,5 +1,5 @@
 cpu: "AMD EPYC"
 cores: 2
 memory_gib: 23.5
-date: 2026-12-15T18:07:11Z
-commit: acd62ba
+date: 2026-12-15T18:13:28Z
+commit: b47e99c
