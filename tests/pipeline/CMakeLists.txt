@@ -17,3 +17,10 @@ set_tests_properties(pipeline/run_maps PROPERTIES FIXTURES_REQUIRED pipeline_twi
 set_tests_properties(pipeline/run_prior_cap PROPERTIES FIXTURES_REQUIRED pipeline_twin)
 set_tests_properties(pipeline/run_print_config PROPERTIES FIXTURES_REQUIRED pipeline_twin)
 set_tests_properties(pipeline/run_failed_run PROPERTIES FIXTURES_REQUIRED pipeline_twin)
+
+# Corrupted copies of the same twin (seeded): clean one-line errors, exit 1/2, earlier results in
+# --out untouched by every failed run (corrupt_inputs_test.py).
+add_test(NAME pipeline/corrupt_inputs
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/corrupt_inputs_test.py $<TARGET_FILE:the_sean_bench>
+                 ${TSB_PIPELINE_SCRATCH}/twin ${TSB_PIPELINE_SCRATCH}/corrupt 16 1)
+set_tests_properties(pipeline/corrupt_inputs PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED pipeline_twin)
