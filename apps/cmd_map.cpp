@@ -21,6 +21,7 @@
 #include "the_sean/mapping/mapper.hpp"
 #include "the_sean/pipeline/presets.hpp"
 #include "the_sean/util/error.hpp"
+#include "the_sean/util/interrupt.hpp"
 #include "the_sean/util/fs.hpp"
 #include "the_sean/util/log.hpp"
 #include "the_sean/util/thread_pool.hpp"
@@ -132,6 +133,7 @@ CommandFn AddMapCommand(CLI::App& app) {
     for (int64_t k = 0;; ++k) {
       const int64_t t = t0 + k * tick_ns;
       if (t > t1) break;
+      ThrowIfInterrupted("during map");
       chunk.clear();
       src->ReadUntil(t + 1, &chunk);  // events with time <= t
       sae_l.Update(chunk.left);

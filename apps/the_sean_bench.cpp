@@ -1,5 +1,6 @@
 // the_sean_bench: one binary, subcommands simulate | info | run | map | eval.
-// Exit codes: 0 success, 1 data/IO error, 2 usage or configuration error, 3 internal error.
+// Exit codes: 0 success, 1 data/IO error, 2 usage or configuration error, 3 internal error,
+// 130 interrupted (SIGINT / SIGTERM; the command unwinds and publishes nothing).
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -11,6 +12,7 @@
 
 #include "commands.hpp"
 #include "the_sean/util/error.hpp"
+#include "the_sean/util/interrupt.hpp"
 
 namespace {
 
@@ -54,8 +56,11 @@ int main(int argc, char** argv) {
     if (app.got_subcommand(name)) fn = &f;
   }
   if (fn == nullptr) return Fail(2, "no subcommand given (see --help)");
+  InstallInterruptHandler();
   try {
     return (*fn)();
+  } catch (const InterruptedError& e) {
+    return Fail(130, e.what());
   } catch (const UsageError& e) {
     return Fail(2, e.what());
   } catch (const ConfigError& e) {

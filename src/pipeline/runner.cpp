@@ -7,6 +7,7 @@
 #include "the_sean/trigger/policies.hpp"
 #include "the_sean/trigger/sean_policy.hpp"
 #include "the_sean/util/error.hpp"
+#include "the_sean/util/interrupt.hpp"
 #include "the_sean/util/log.hpp"
 #include "the_sean/util/thread_pool.hpp"
 #include "the_sean/util/time.hpp"
@@ -51,6 +52,7 @@ RunSummary RunPipeline(const Sequence& seq, const RunOptions& options, const Run
   for (int64_t k = 0;; ++k) {
     const int64_t t = t0 + (k + 1) * tick_ns;
     if (t > t1) break;
+    if (InterruptRequested()) ThrowIfInterrupted(fmt::format("at {:.2f} of {:.2f} s", NsToSec(t - t0), NsToSec(t1 - t0)));
     chunk.clear();
     {
       ScopedStage s(&summary.timer, "read_events");

@@ -25,6 +25,8 @@
 #                                            bad --sean uses exit 2 naming the option
 #   run_cli_test.sh BIN SCRATCH failed_run   a run that fails mid-way leaves an earlier run's --out
 #                                            folder byte-identical
+#   run_cli_test.sh BIN SCRATCH interrupt    SIGTERM to simulate, SIGINT to run: exit 130, one line,
+#                                            nothing published (earlier results byte-identical)
 # The twin: 1 s of the demo preset (rpg_box, 240x180), clean sensor, contrast 0.4 instead of 0.2
 # (half the events, to keep the test short). Bounds (loose but meaningful, not tuned to the
 # result): after the SGM initialisation ESVO must track the whole second without loss
@@ -300,6 +302,32 @@ EOF
     diff "$SCRATCH/fr_before.txt" "$SCRATCH/fr_after.txt" || fail "the failed run changed the earlier results"
     [[ ! -e $out/maps && ! -e $out/maps.partial ]] || fail "the failed run left maps"
     rm -rf "$SCRATCH/fr_twin"
+    ;;
+  interrupt)
+    # SIGTERM / SIGINT: the command unwinds, exits 130 with one "interrupted" line, publishes nothing
+    # (simulate: an empty --out; run: an earlier run's results unchanged, no temporary file left).
+    rm -rf "$SCRATCH/int_sim" "$SCRATCH/int_twin" "$SCRATCH/int_out"
+    "$BIN" simulate --preset demo --duration 3 --out "$SCRATCH/int_sim" 2> "$SCRATCH/int_sim.err" &
+    pid=$!
+    sleep 1
+    kill -TERM $pid
+    set +e; wait $pid; rc=$?; set -e
+    [[ $rc -eq 130 ]] || fail "interrupted simulate: exit $rc"
+    grep -q "error: interrupted (SIGTERM) while simulating demo" "$SCRATCH/int_sim.err" || fail "simulate: $(tail -1 "$SCRATCH/int_sim.err")"
+    [[ -z $(find "$SCRATCH/int_sim" -type f 2>/dev/null) ]] || fail "interrupted simulate left files: $(find "$SCRATCH/int_sim" -type f | head -3)"
+    "$BIN" simulate --preset demo --duration 3 --clean --out "$SCRATCH/int_twin" > /dev/null 2>&1 || fail "simulate the 3 s twin"
+    "$BIN" run "$SCRATCH/int_twin" --method esvo --duration 0.3 --quiet --out "$SCRATCH/int_out" > /dev/null || fail "first run"
+    (cd "$SCRATCH/int_out" && find . -type f | sort | xargs md5sum) > "$SCRATCH/int_before.txt"
+    "$BIN" run "$SCRATCH/int_twin" --method aa-the-sean --save-maps --threads 1 --out "$SCRATCH/int_out" 2> "$SCRATCH/int_run.err" > /dev/null &
+    pid=$!
+    sleep 0.5  # the 3 s run takes >= 1 s here; the handler is installed after ~0.05 s
+    kill -INT $pid
+    set +e; wait $pid; rc=$?; set -e
+    [[ $rc -eq 130 ]] || fail "interrupted run: exit $rc"
+    grep -q "error: interrupted (SIGINT) at " "$SCRATCH/int_run.err" || fail "run: $(tail -1 "$SCRATCH/int_run.err")"
+    (cd "$SCRATCH/int_out" && find . -type f | sort | xargs md5sum) > "$SCRATCH/int_after.txt"
+    diff "$SCRATCH/int_before.txt" "$SCRATCH/int_after.txt" || fail "the interrupted run changed the earlier results"
+    rm -rf "$SCRATCH/int_sim" "$SCRATCH/int_twin"
     ;;
   *) fail "unknown mode $MODE" ;;
 esac

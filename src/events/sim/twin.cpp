@@ -13,6 +13,7 @@
 #include "the_sean/geometry/calibration_io.hpp"
 #include "the_sean/util/error.hpp"
 #include "the_sean/util/fs.hpp"
+#include "the_sean/util/interrupt.hpp"
 #include "the_sean/util/log.hpp"
 #include "the_sean/util/parse.hpp"
 #include "the_sean/util/rng.hpp"
@@ -590,6 +591,7 @@ TwinResult SimulateTwin(const TwinOptions& options, const std::string& out_dir) 
   sim.Run(
       s.s0, s.s1,
       [&](const std::vector<EventArray>& chunk) {
+        if (InterruptRequested()) ThrowIfInterrupted("while simulating " + p.name);
         buffer.left.Append(chunk[0], 0, chunk[0].size());
         buffer.right.Append(chunk[1], 0, chunk[1].size());
         if (static_cast<int>(std::max(buffer.left.size(), buffer.right.size())) >= options.output.flush_events) flush();

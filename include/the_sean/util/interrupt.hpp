@@ -1,0 +1,31 @@
+#pragma once
+/// \file
+/// Cooperative interruption (Ctrl-C, `kill`, a batch scheduler's SIGTERM). The app installs the
+/// handler; the long loops of the library (the VO runner's decision ticks, the simulator's steps)
+/// call ThrowIfInterrupted() once per iteration, so an interrupted command unwinds normally: every
+/// temporary output file is removed by its writer's destructor and nothing is published in place of
+/// earlier results. A second signal terminates at once (default action restored by the first).
+
+#include <string>
+
+#include "the_sean/util/error.hpp"
+
+namespace the_sean {
+
+/// The command was interrupted by SIGINT or SIGTERM (apps: exit 130).
+class InterruptedError : public Error {
+ public:
+  using Error::Error;
+};
+
+/// Installs the SIGINT / SIGTERM handler (apps only; idempotent).
+void InstallInterruptHandler();
+/// True once a handled signal has arrived.
+bool InterruptRequested();
+/// Throws InterruptedError("interrupted (<signal>) <where>; nothing was published") if a signal has
+/// arrived.
+void ThrowIfInterrupted(const std::string& where);
+/// Test hook: behave as if `signum` had arrived (0 clears).
+void SetInterruptForTesting(int signum);
+
+}  // namespace the_sean
