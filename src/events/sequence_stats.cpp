@@ -5,6 +5,7 @@
 
 #include "formats.hpp"
 #include "the_sean/util/error.hpp"
+#include "the_sean/util/interrupt.hpp"
 
 namespace the_sean {
 namespace {
@@ -60,6 +61,7 @@ SequenceStats ComputeSequenceStats(const Sequence& seq, int64_t bin_ns) {
   const int64_t step = 16 * bin_ns;
   StereoEvents ev;
   for (;;) {
+    if (InterruptRequested()) ThrowIfInterrupted("while reading " + seq.name);
     const int64_t next = src->NextTimeNs();
     if (next == std::numeric_limits<int64_t>::max()) break;
     ev.clear();
