@@ -313,7 +313,7 @@ EOF
     kill -TERM $pid
     set +e; wait $pid; rc=$?; set -e
     [[ $rc -eq 130 ]] || fail "interrupted simulate: exit $rc"
-    grep -q "error: interrupted (SIGTERM) while simulating demo" "$SCRATCH/int_sim.err" || fail "simulate: $(tail -1 "$SCRATCH/int_sim.err")"
+    grep -Eq "error: interrupted \(SIGTERM\) while (setting up|simulating) demo" "$SCRATCH/int_sim.err" || fail "simulate: $(tail -1 "$SCRATCH/int_sim.err")"
     [[ -z $(find "$SCRATCH/int_sim" -type f 2>/dev/null) ]] || fail "interrupted simulate left files: $(find "$SCRATCH/int_sim" -type f | head -3)"
     "$BIN" simulate --preset demo --duration 3 --clean --out "$SCRATCH/int_twin" > /dev/null 2>&1 || fail "simulate the 3 s twin"
     "$BIN" run "$SCRATCH/int_twin" --method esvo --duration 0.3 --quiet --out "$SCRATCH/int_out" > /dev/null || fail "first run"

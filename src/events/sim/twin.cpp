@@ -544,7 +544,9 @@ TwinResult SimulateTwin(const TwinOptions& options, const std::string& out_dir) 
   // Geometric survey of the anchor span: nearest distance of every plane (texture scales),
   // depth range, visibility, image speed.
   LogDebug("simulate {}: setup {:.2f} s", p.name, NsToSec(WallNs() - wall0));
+  ThrowIfInterrupted("while setting up " + p.name);
   res.survey = SurveyScene(s.scene, s.cams, s.spline, s.a0, s.a1, SurveyStep(s), SurveyStride(s.cams[0].rays), &pool);
+  ThrowIfInterrupted("while setting up " + p.name);
   LogDebug("simulate {}: survey ({} frames) done at {:.2f} s", p.name, res.survey.frames, NsToSec(WallNs() - wall0));
   const double alpha_min = std::min(s.cams[0].rays.alpha_min, s.cams[1].rays.alpha_min);
   const int tex_n = 1 << options.texture.size_log2;
@@ -556,6 +558,7 @@ TwinResult SimulateTwin(const TwinOptions& options, const std::string& out_dir) 
   std::vector<Texture> textures;
   for (int k = 0; k < options.texture.count; ++k) {
     textures.push_back(Texture::Generate(options.texture, HashKeys(static_cast<uint64_t>(options.texture_seed), static_cast<uint64_t>(k)), &pool));
+    ThrowIfInterrupted("while setting up " + p.name);
   }
   LogDebug("simulate {}: textures done at {:.2f} s", p.name, NsToSec(WallNs() - wall0));
   const double z_near = std::max(0.02, 0.8 * res.survey.min_depth_m);
