@@ -1,10 +1,11 @@
 #pragma once
 /// \file
 /// Cooperative interruption (Ctrl-C, `kill`, a batch scheduler's SIGTERM). The app installs the
-/// handler; the long loops (the VO runner's decision ticks, the simulator's set-up stages and event output, `map`'s
-/// ticks, `info`'s pass over the events) call ThrowIfInterrupted() once per iteration, so an interrupted command unwinds normally: every
-/// temporary output file is removed by its writer's destructor and nothing is published in place of
-/// earlier results. A second signal terminates at once (default action restored by the first).
+/// handler; the long loops (the VO runner's decision ticks, the simulator's set-up stages and event
+/// output, `map`'s ticks, `info`'s pass over the events) call ThrowIfInterrupted() once per
+/// iteration, so an interrupted command unwinds normally: every temporary output file is removed by
+/// its writer's destructor and nothing is published in place of earlier results. A second signal
+/// terminates at once (default action restored by the first).
 
 #include <string>
 
