@@ -7,6 +7,12 @@ import csv
 import os
 import statistics as st
 
+# The 6 independent tuning twins of /work/tw/tune3 (other scene seeds; MVSEC/DSEC segments outside
+# every evaluation window), by family.
+RPG_MVSEC_TWINS = ["rpg_box_s101", "rpg_monitor_s102", "mvsec1_post_s103", "mvsec3_post_s104"]
+DSEC_TWINS = ["dsec_a_post_s105", "dsec_e_post_s106"]
+TUNING_TWINS = RPG_MVSEC_TWINS + DSEC_TWINS
+
 
 class Runs:
     """(APE RMS cm, TTR %, MTR %, reinits) of every ok run, per (name, twin)."""

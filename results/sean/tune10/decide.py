@@ -8,10 +8,10 @@ import sys
 
 here = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.dirname(here))
-from rounds import Runs  # noqa: E402
+from rounds import DSEC_TWINS, RPG_MVSEC_TWINS, Runs  # noqa: E402
 
-dsec = ["dsec_a_post_s105", "dsec_e_post_s106"]
-rpg_mvsec = ["rpg_box_s101", "rpg_monitor_s102", "mvsec1_post_s103", "mvsec3_post_s104"]
+dsec = DSEC_TWINS
+rpg_mvsec = RPG_MVSEC_TWINS
 # name -> (folder, variant); zero-start RPG/MVSEC and uncapped DSEC = the current presets
 src = {"esvo": ("../tune7", "esvo"), "ts": ("../tune7", "ts-cap0"), "esvo2": ("../tune6", "esvo2"),
        "aa": ("../tune6", "aa-rt0.9-cap5"), "esvo-cv": ("../tune9", "esvo-cv"), "esvo2-cv": ("../tune9", "esvo2-cv"),

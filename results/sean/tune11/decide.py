@@ -7,10 +7,9 @@ import sys
 
 here = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.dirname(here))
-from rounds import Runs, targets_rule  # noqa: E402
+from rounds import TUNING_TWINS, Runs, targets_rule  # noqa: E402
 
-twins = ["rpg_box_s101", "rpg_monitor_s102", "mvsec1_post_s103", "mvsec3_post_s104", "dsec_a_post_s105",
-         "dsec_e_post_s106"]
+twins = TUNING_TWINS
 gains = ["0.5", "0.2", "0.1"]
 runs = Runs(here)
 runs.load("../tune7", "esvo")

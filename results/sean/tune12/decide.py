@@ -8,10 +8,9 @@ import sys
 
 here = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.dirname(here))
-from rounds import Runs, targets_rule  # noqa: E402
+from rounds import TUNING_TWINS, Runs, targets_rule  # noqa: E402
 
-twins = ["rpg_box_s101", "rpg_monitor_s102", "mvsec1_post_s103", "mvsec3_post_s104", "dsec_a_post_s105",
-         "dsec_e_post_s106"]
+twins = TUNING_TWINS
 settings = ["aa-g0.1-rt0.5", "aa-g0.1-rt0.6", "aa-g0.1-rt0.7"]
 runs = Runs(here)
 runs.load("../tune6", "esvo2")

@@ -9,9 +9,9 @@ import sys
 
 here = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.dirname(here))
-from rounds import Runs  # noqa: E402
+from rounds import RPG_MVSEC_TWINS, Runs  # noqa: E402
 
-twins = ["rpg_box_s101", "rpg_monitor_s102", "mvsec1_post_s103", "mvsec3_post_s104"]
+twins = RPG_MVSEC_TWINS
 src = {"esvo": ("../tune7", "esvo"), "ts": ("../tune7", "ts-cap0"), "esvo2": ("../tune6", "esvo2"),
        "aa": ("../tune6", "aa-rt0.9-cap5"), "esvo-cv": (".", "esvo-cv"), "ts-cv": (".", "ts-cv"),
        "esvo2-cv": (".", "esvo2-cv"), "aa-cv": (".", "aa-cv")}
