@@ -133,7 +133,7 @@ CommandFn AddMapCommand(CLI::App& app) {
     for (int64_t k = 0;; ++k) {
       const int64_t t = t0 + k * tick_ns;
       if (t > t1) break;
-      ThrowIfInterrupted("during map");
+      ThrowIfInterrupted([] { return std::string("during map"); });
       chunk.clear();
       src->ReadUntil(t + 1, &chunk);  // events with time <= t
       sae_l.Update(chunk.left);

@@ -61,7 +61,7 @@ SequenceStats ComputeSequenceStats(const Sequence& seq, int64_t bin_ns) {
   const int64_t step = 16 * bin_ns;
   StereoEvents ev;
   for (;;) {
-    if (InterruptRequested()) ThrowIfInterrupted("while reading " + seq.name);
+    ThrowIfInterrupted([&] { return "while reading " + seq.name; });
     const int64_t next = src->NextTimeNs();
     if (next == std::numeric_limits<int64_t>::max()) break;
     ev.clear();

@@ -52,7 +52,7 @@ RunSummary RunPipeline(const Sequence& seq, const RunOptions& options, const Run
   for (int64_t k = 0;; ++k) {
     const int64_t t = t0 + (k + 1) * tick_ns;
     if (t > t1) break;
-    if (InterruptRequested()) ThrowIfInterrupted(fmt::format("at {:.2f} of {:.2f} s", NsToSec(t - t0), NsToSec(t1 - t0)));
+    ThrowIfInterrupted([&] { return fmt::format("at {:.2f} of {:.2f} s", NsToSec(t - t0), NsToSec(t1 - t0)); });
     chunk.clear();
     {
       ScopedStage s(&summary.timer, "read_events");

@@ -24,9 +24,8 @@ void InstallInterruptHandler() {
 
 bool InterruptRequested() { return g_signal.load(std::memory_order_relaxed) != 0; }
 
-void ThrowIfInterrupted(const std::string& where) {
+void ThrowInterrupted(const std::string& where) {
   const int s = g_signal.load(std::memory_order_relaxed);
-  if (s == 0) return;
   TSB_THROW(InterruptedError, "interrupted ({}) {}; nothing was published", s == SIGINT ? "SIGINT" : s == SIGTERM ? "SIGTERM" : "signal", where);
 }
 

@@ -11,17 +11,17 @@ namespace {
 TEST(Interrupt, FlagThrowsTypedErrorNamingTheSignalAndPlace) {
   SetInterruptForTesting(0);
   EXPECT_FALSE(InterruptRequested());
-  EXPECT_NO_THROW(ThrowIfInterrupted("here"));
+  EXPECT_NO_THROW(ThrowIfInterrupted([] { return std::string("here"); }));
   SetInterruptForTesting(SIGTERM);
   EXPECT_TRUE(InterruptRequested());
   try {
-    ThrowIfInterrupted("at 1.00 of 2.00 s");
+    ThrowIfInterrupted([] { return std::string("at 1.00 of 2.00 s"); });
     FAIL() << "no throw";
   } catch (const InterruptedError& e) {
     EXPECT_EQ(std::string(e.what()), "interrupted (SIGTERM) at 1.00 of 2.00 s; nothing was published");
   }
   SetInterruptForTesting(0);
-  EXPECT_NO_THROW(ThrowIfInterrupted("here"));
+  EXPECT_NO_THROW(ThrowIfInterrupted([] { return std::string("here"); }));
 }
 
 // A real SIGINT after InstallInterruptHandler: the process survives, the flag is set, and the
@@ -31,7 +31,7 @@ TEST(Interrupt, HandlerCatchesSigintOnceAndRestoresTheDefault) {
   InstallInterruptHandler();
   ASSERT_EQ(std::raise(SIGINT), 0);
   EXPECT_TRUE(InterruptRequested());
-  EXPECT_THROW(ThrowIfInterrupted("x"), InterruptedError);
+  EXPECT_THROW(ThrowIfInterrupted([] { return std::string("x"); }), InterruptedError);
   struct sigaction now {};
   ASSERT_EQ(sigaction(SIGINT, nullptr, &now), 0);
   EXPECT_EQ(now.sa_handler, SIG_DFL);

@@ -23,9 +23,14 @@ class InterruptedError : public Error {
 void InstallInterruptHandler();
 /// True once a handled signal has arrived.
 bool InterruptRequested();
-/// Throws InterruptedError("interrupted (<signal>) <where>; nothing was published") if a signal has
-/// arrived.
-void ThrowIfInterrupted(const std::string& where);
+/// Throws InterruptedError("interrupted (<signal>) <where>; nothing was published").
+[[noreturn]] void ThrowInterrupted(const std::string& where);
+/// ThrowInterrupted(where()) if a signal has arrived; `where` (a callable returning the place as a
+/// string) is only called then, so the check costs one atomic load per iteration.
+template <class WhereFn>
+void ThrowIfInterrupted(WhereFn&& where) {
+  if (InterruptRequested()) ThrowInterrupted(where());
+}
 /// Test hook: behave as if `signum` had arrived (0 clears).
 void SetInterruptForTesting(int signum);
 

@@ -544,9 +544,10 @@ TwinResult SimulateTwin(const TwinOptions& options, const std::string& out_dir) 
   // Geometric survey of the anchor span: nearest distance of every plane (texture scales),
   // depth range, visibility, image speed.
   LogDebug("simulate {}: setup {:.2f} s", p.name, NsToSec(WallNs() - wall0));
-  ThrowIfInterrupted("while setting up " + p.name);
+  const auto setting_up = [&] { return "while setting up " + p.name; };
+  ThrowIfInterrupted(setting_up);
   res.survey = SurveyScene(s.scene, s.cams, s.spline, s.a0, s.a1, SurveyStep(s), SurveyStride(s.cams[0].rays), &pool);
-  ThrowIfInterrupted("while setting up " + p.name);
+  ThrowIfInterrupted(setting_up);
   LogDebug("simulate {}: survey ({} frames) done at {:.2f} s", p.name, res.survey.frames, NsToSec(WallNs() - wall0));
   const double alpha_min = std::min(s.cams[0].rays.alpha_min, s.cams[1].rays.alpha_min);
   const int tex_n = 1 << options.texture.size_log2;
@@ -558,7 +559,7 @@ TwinResult SimulateTwin(const TwinOptions& options, const std::string& out_dir) 
   std::vector<Texture> textures;
   for (int k = 0; k < options.texture.count; ++k) {
     textures.push_back(Texture::Generate(options.texture, HashKeys(static_cast<uint64_t>(options.texture_seed), static_cast<uint64_t>(k)), &pool));
-    ThrowIfInterrupted("while setting up " + p.name);
+    ThrowIfInterrupted(setting_up);
   }
   LogDebug("simulate {}: textures done at {:.2f} s", p.name, NsToSec(WallNs() - wall0));
   const double z_near = std::max(0.02, 0.8 * res.survey.min_depth_m);
@@ -594,7 +595,7 @@ TwinResult SimulateTwin(const TwinOptions& options, const std::string& out_dir) 
   sim.Run(
       s.s0, s.s1,
       [&](const std::vector<EventArray>& chunk) {
-        if (InterruptRequested()) ThrowIfInterrupted("while simulating " + p.name);
+        ThrowIfInterrupted([&] { return "while simulating " + p.name; });
         buffer.left.Append(chunk[0], 0, chunk[0].size());
         buffer.right.Append(chunk[1], 0, chunk[1].size());
         if (static_cast<int>(std::max(buffer.left.size(), buffer.right.size())) >= options.output.flush_events) flush();
