@@ -17,6 +17,8 @@ set_tests_properties(pipeline/run_maps PROPERTIES FIXTURES_REQUIRED pipeline_twi
 set_tests_properties(pipeline/run_prior_cap PROPERTIES FIXTURES_REQUIRED pipeline_twin)
 set_tests_properties(pipeline/run_print_config PROPERTIES FIXTURES_REQUIRED pipeline_twin)
 set_tests_properties(pipeline/run_failed_run PROPERTIES FIXTURES_REQUIRED pipeline_twin)
+# Not on the twin, but in the same scratch folder, which run_twin clears: never at the same time.
+set_tests_properties(pipeline/run_interrupt PROPERTIES FIXTURES_REQUIRED pipeline_twin)
 
 # Corrupted copies of the same twin (seeded): clean one-line errors, exit 1/2, earlier results in
 # --out untouched by every failed run (corrupt_inputs_test.py).
