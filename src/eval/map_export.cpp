@@ -88,10 +88,8 @@ std::string EncodePng(const cv::Mat& image) {
   png.height = static_cast<png_uint_32>(src.rows);
   png.format = src.channels() == 3 ? PNG_FORMAT_BGR : PNG_FORMAT_GRAY;
   const png_int_32 stride = static_cast<png_int_32>(src.step[0]);
-  png_alloc_size_t size = 0;
-  // Size query, then the encoding into a buffer of that size (libpng's simplified write API).
-  TSB_ENSURE(png_image_write_to_memory(&png, nullptr, &size, 0, src.data, stride, nullptr) != 0 && size > 0, IoError,
-             "PNG: cannot encode a {}x{} image: {}", src.cols, src.rows, png.message);
+  // One encoding into a buffer of libpng's upper bound for the file size, then trimmed.
+  png_alloc_size_t size = PNG_IMAGE_PNG_SIZE_MAX(png);
   std::string out(size, '\0');
   TSB_ENSURE(png_image_write_to_memory(&png, out.data(), &size, 0, src.data, stride, nullptr) != 0, IoError,
              "PNG: cannot encode a {}x{} image: {}", src.cols, src.rows, png.message);
