@@ -105,9 +105,13 @@ void MapExporter::SetOverlay(const Mat34& P_left, double inv_depth_min, double i
 }
 
 namespace {
-/// The staging folder of `dir`, emptied first (a crashed earlier run may have left it).
-std::string FreshStaging(const std::string& dir, int every) {
+int CheckedEvery(int every) {
   TSB_ENSURE(every >= 1, UsageError, "--maps-every must be >= 1, got {}", every);
+  return every;
+}
+
+/// The staging folder of `dir`, emptied first (a crashed earlier run may have left it).
+std::string FreshStaging(const std::string& dir) {
   const std::string staging = dir + ".partial";
   std::error_code ec;
   std::filesystem::remove_all(staging, ec);
@@ -118,7 +122,7 @@ std::string FreshStaging(const std::string& dir, int every) {
 }  // namespace
 
 MapExporter::MapExporter(const std::string& dir, int every)
-    : final_dir_(dir), dir_(FreshStaging(dir, every)), every_(every), index_(JoinPath(dir_, "maps.csv")) {
+    : every_(CheckedEvery(every)), final_dir_(dir), dir_(FreshStaging(dir)), index_(JoinPath(dir_, "maps.csv")) {
   index_.Write("index,t,points,file,tx,ty,tz,qx,qy,qz,qw\n");
 }
 

@@ -64,9 +64,9 @@ class MapExporter {
   int64_t written() const { return written_; }
 
  private:
+  int every_;                    // checked before anything is created
   std::string final_dir_, dir_;  // dir_ = final_dir_ + ".partial" until Commit
   bool committed_ = false;
-  int every_;
   int64_t seen_ = 0, written_ = 0;
   struct Overlay {
     Mat34 P_left;
