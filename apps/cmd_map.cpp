@@ -8,6 +8,7 @@
 // with T_world_obs = GT(t) and the per-event virtual views from the GT trajectory.
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <cmath>
 #include <cstdio>
@@ -186,12 +187,10 @@ CommandFn AddMapCommand(CLI::App& app) {
     progress.Finish(fmt::format("{} mapping calls, {} published maps", n_maps, n_published));
 
     MakeDirs(a->out);
-    std::string sources;
-    for (const auto& s : cfg.sources) sources += (sources.empty() ? "" : ", ") + s;
     WriteFileAtomic(JoinPath(a->out, "config.yaml"),
                     fmt::format("# resolved configuration of: the_sean_bench map, sources applied in order:\n# {}\n"
                                 "# sequence: {}  poses: {}  window: [{}, {}] s  threads: {}\n",
-                                sources, a->seq, a->poses, a->t_start, NsToSec(t1 - t_first), a->threads) +
+                                fmt::join(cfg.sources, ", "), a->seq, a->poses, a->t_start, NsToSec(t1 - t_first), a->threads) +
                         OptionsToYaml(o));
     WriteFileAtomic(JoinPath(a->out, "depth_eval.csv"), eval.Csv());
     const std::string summary = eval.SummaryJson();

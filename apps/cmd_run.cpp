@@ -2,6 +2,7 @@
 // metrics, per-tick decisions, timings and the resolved config into --out.
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <cstdio>
 #include <limits>
@@ -140,13 +141,9 @@ CommandFn AddRunCommand(CLI::App& app) {
     }
 
     const std::string config_yaml =
-        "# resolved configuration of: the_sean_bench run, sources applied in order:\n# " +
-        [&] {
-          std::string s;
-          for (const auto& src : cfg.sources) s += (s.empty() ? "" : ", ") + src;
-          return s;
-        }() +
-        fmt::format("\n# sequence: {}  seed: {}  threads: {}{}\n", seq_path, a->seed, a->threads,
+        fmt::format("# resolved configuration of: the_sean_bench run, sources applied in order:\n# {}\n"
+                    "# sequence: {}  seed: {}  threads: {}{}\n",
+                    fmt::join(cfg.sources, ", "), seq_path, a->seed, a->threads,
                     a->oracle == "none" ? "" : "  oracle: " + a->oracle) +
         OptionsToYaml(cfg.options);
     if (a->print_config) {
