@@ -39,6 +39,8 @@ SCRATCH=$2
 MODE=$3
 TWIN=$SCRATCH/twin
 fail() { echo "FAIL: $*" >&2; exit 1; }
+# md5 of every file under a folder, by relative path (to compare a folder before and after).
+tree_md5() { (cd "$1" && find . -type f | sort | xargs md5sum); }
 
 case $MODE in
   twin)
@@ -288,7 +290,7 @@ EOF
     out=$SCRATCH/fr_out
     rm -rf "$out" "$SCRATCH/fr_twin"
     "$BIN" run "$TWIN" --method esvo --quiet --duration 0.4 --out "$out" > /dev/null || fail "first run"
-    (cd "$out" && find . -type f | sort | xargs md5sum) > "$SCRATCH/fr_before.txt"
+    tree_md5 "$out" > "$SCRATCH/fr_before.txt"
     cp -r "$TWIN" "$SCRATCH/fr_twin"
     size=$(stat -c %s "$SCRATCH/fr_twin/events_left.txt")
     truncate -s $((size / 3)) "$SCRATCH/fr_twin/events_left.txt"
@@ -298,7 +300,7 @@ EOF
     set -e
     [[ $rc -eq 1 ]] || fail "run on the truncated twin: exit $rc, expected 1 ($msg)"
     [[ $(grep -c "error:" <<< "$msg") -eq 1 ]] || fail "expected one error line, got: $msg"
-    (cd "$out" && find . -type f | sort | xargs md5sum) > "$SCRATCH/fr_after.txt"
+    tree_md5 "$out" > "$SCRATCH/fr_after.txt"
     diff "$SCRATCH/fr_before.txt" "$SCRATCH/fr_after.txt" || fail "the failed run changed the earlier results"
     [[ ! -e $out/maps && ! -e $out/maps.partial ]] || fail "the failed run left maps"
     rm -rf "$SCRATCH/fr_twin"
@@ -317,7 +319,7 @@ EOF
     [[ -z $(find "$SCRATCH/int_sim" -type f 2>/dev/null) ]] || fail "interrupted simulate left files: $(find "$SCRATCH/int_sim" -type f | head -3)"
     "$BIN" simulate --preset demo --duration 3 --clean --out "$SCRATCH/int_twin" > /dev/null 2>&1 || fail "simulate the 3 s twin"
     "$BIN" run "$SCRATCH/int_twin" --method esvo --duration 0.3 --quiet --out "$SCRATCH/int_out" > /dev/null || fail "first run"
-    (cd "$SCRATCH/int_out" && find . -type f | sort | xargs md5sum) > "$SCRATCH/int_before.txt"
+    tree_md5 "$SCRATCH/int_out" > "$SCRATCH/int_before.txt"
     "$BIN" run "$SCRATCH/int_twin" --method aa-the-sean --save-maps --threads 1 --out "$SCRATCH/int_out" 2> "$SCRATCH/int_run.err" > /dev/null &
     pid=$!
     sleep 0.5  # the 3 s run takes >= 1 s here; the handler is installed after ~0.05 s
@@ -325,7 +327,7 @@ EOF
     set +e; wait $pid; rc=$?; set -e
     [[ $rc -eq 130 ]] || fail "interrupted run: exit $rc"
     grep -q "error: interrupted (SIGINT) at " "$SCRATCH/int_run.err" || fail "run: $(tail -1 "$SCRATCH/int_run.err")"
-    (cd "$SCRATCH/int_out" && find . -type f | sort | xargs md5sum) > "$SCRATCH/int_after.txt"
+    tree_md5 "$SCRATCH/int_out" > "$SCRATCH/int_after.txt"
     diff "$SCRATCH/int_before.txt" "$SCRATCH/int_after.txt" || fail "the interrupted run changed the earlier results"
     rm -rf "$SCRATCH/int_sim" "$SCRATCH/int_twin"
     ;;

@@ -73,7 +73,7 @@ struct TrackingResult {
 /// Initial guess for a tracking call at t_ns from the last two tracked poses (MotionPrior):
 /// kZero returns T_world_last (ESVO, ESVO2 w/o IMU); kConstantVelocity extrapolates the last
 /// relative motion at constant twist, T_world_last * Exp(s * Log(T_world_prev^-1 T_world_last)),
-/// s = (min(t_ns - t_last_ns, max_extrapolation_ns) / (t_last_ns - t_prev_ns) (no cap for
+/// s = min(t_ns - t_last_ns, max_extrapolation_ns) / (t_last_ns - t_prev_ns) (no cap for
 /// max_extrapolation_ns <= 0); it falls back to T_world_last when t_prev_ns >= t_last_ns (no
 /// previous pose). With the cap at one tick, a fixed-rate run (every tick tracked) is unchanged;
 /// after skipped ticks only one tick of motion is extrapolated.
