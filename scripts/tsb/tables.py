@@ -313,20 +313,22 @@ def table1s(runs):
     rows = per_twin_tests(runs)
     header = ["Method", "vs", "Dataset", "Seq.", "baseline APE", "method APE", "change", "p (equal means)",
               "p (worse > %d %%)" % round(100 * WORSE_MARGIN), "verdict"]
+    def tex_text(s):  # tex_escape plus the comparison signs as math
+        return tex_escape(s).replace("<", "$<$").replace(">", "$>$")
+
     md_rows, tex_rows = [], []
     for b, m, s, sb, sm, ch, p2, pw, verdict in rows:
         cells = [paper.TABLE2_HEADERS.get(m, m), paper.TABLE2_HEADERS.get(b, b), runs.dataset(s), runs.paper_name(s),
                  fmt_stat(sb), fmt_stat(sm), fmt_change(ch), fmt_p(p2), fmt_p(pw), verdict]
         md_rows.append(cells)
         tex_rows.append(tex_row(cells[:4] + [fmt_stat(sb, tex=True), fmt_stat(sm, tex=True), fmt_change(ch, tex=True),
-                                             fmt_p(p2).replace("<", "$<$"), fmt_p(pw).replace("<", "$<$"),
-                                             verdict.replace("%", "\\%").replace(">", "$>$")]))
+                                             tex_text(fmt_p(p2)), tex_text(fmt_p(pw)), tex_text(verdict)]))
     counts = {}
     for b, m, s, sb, sm, ch, p2, pw, verdict in rows:
         c = counts.setdefault(m, {"twins": 0, "worse": 0, "worse_sig": 0, "better_sig": 0})
         c["twins"] += 1
         c["worse"] += verdict.startswith("worse")
-        c["worse_sig"] += verdict.startswith("worse") and verdict.endswith(" significant") and "not" not in verdict
+        c["worse_sig"] += verdict.startswith("worse") and verdict.endswith(", significant")
         c["better_sig"] += verdict == "better, significant"
     summary = ["%s: %d twins, %d worse by > %d %% (%d of them significant at p < %.2f), %d significantly better"
                % (paper.TABLE2_HEADERS.get(m, m), c["twins"], c["worse"], round(100 * WORSE_MARGIN), c["worse_sig"],
@@ -340,9 +342,8 @@ def table1s(runs):
     md = ("### Per-twin tests: THE-SEAN against its baseline, APE over seeds\n\n" + md_table(header, md_rows) + "\n"
           + "\n".join("- " + n for n in summary + notes) + "\n")
     tex = tex_table("Per-twin APE of THE-SEAN against its fixed-rate baseline, with Welch t-tests over seeds.",
-                    "tab:tsb-per-twin-tests", "llll" + "c" * 6, [tex_row(header).replace("%", "\\%")
-                                                                   .replace(">", "$>$")], [tex_rows],
-                    [n.replace("%", "\\%") for n in summary], star=True)
+                    "tab:tsb-per-twin-tests", "llll" + "c" * 6, [tex_row([tex_text(h) for h in header])], [tex_rows],
+                    [tex_escape(n) for n in summary], star=True)
     return md, tex, rows
 
 
