@@ -56,7 +56,9 @@ CommandFn AddRunCommand(CLI::App& app) {
   sub->add_option("--sequence-config", a->sequence_config,
                   "configs/sequences entry (name or file): path, window and GT under --data-root");
   sub->add_option("--data-root", a->data_root, "root folder of the datasets for --sequence-config");
-  sub->add_option("--seed", a->seed, "seed of every random choice (sampling, exploration)")->capture_default_str();
+  sub->add_option("--seed", a->seed, "seed of every random choice (sampling, exploration)")
+      ->check(SeedValidator())
+      ->capture_default_str();
   sub->add_option("--threads", a->threads, "worker threads (results do not depend on it)")->capture_default_str();
   sub->add_flag("--quiet", a->quiet, "no progress output");
   sub->add_flag("--print-config", a->print_config,

@@ -18,7 +18,7 @@ CommandFn AddSimulateCommand(CLI::App& app) {
   struct Args {
     std::string preset, out, config;
     double duration = -1.0, start = 0.0;
-    int64_t seed = -1;
+    int64_t seed = 0;
     int threads = 0;
     bool clean = false, list = false;
   };
@@ -28,12 +28,14 @@ CommandFn AddSimulateCommand(CLI::App& app) {
   sub->add_option("--out", a->out, "output folder (created)");
   sub->add_option("--duration", a->duration, "simulated length [s] (default: to the end of the evaluation window)");
   sub->add_option("--start", a->start, "start, from the beginning of the evaluation window [s]")->capture_default_str();
-  sub->add_option("--seed", a->seed, "one seed for scene, textures and noise (default: the preset's)");
+  CLI::Option* seed_opt =
+      sub->add_option("--seed", a->seed, "one seed for scene, textures and noise (default: the preset's)")
+          ->check(SeedValidator(INT64_MAX));  // twin.yaml stores seeds as int64
   sub->add_option("--config", a->config, "YAML file overlaid on the preset's options (keys of twin.yaml's 'options')");
   sub->add_flag("--clean", a->clean, "ideal sensor: no threshold mismatch, refractory period, leak, shot noise, hot pixels");
   sub->add_option("--threads", a->threads, "worker threads (default: all cores; results do not depend on it)");
   sub->add_flag("--list", a->list, "list the presets with their duration and expected event count");
-  return [a]() -> int {
+  return [a, seed_opt]() -> int {
     if (a->list) {
       std::printf("%-22s %-6s %-9s %10s %12s  %s\n", "preset", "format", "sensor", "duration_s", "exp_events",
                   "description");
@@ -61,7 +63,7 @@ CommandFn AddSimulateCommand(CLI::App& app) {
       TSB_ENSURE(a->duration > 0.0, UsageError, "simulate: --duration must be > 0, got {}", a->duration);
       o.duration_s = a->duration;
     }
-    if (a->seed >= 0) o.scene_seed = o.texture_seed = o.noise_seed = a->seed;
+    if (seed_opt->count() > 0) o.scene_seed = o.texture_seed = o.noise_seed = a->seed;
     if (a->clean) o.events.clean = true;
     o.threads = a->threads > 0 ? a->threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     const TwinResult r = SimulateTwin(o, a->out);

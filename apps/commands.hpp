@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <charconv>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -42,6 +43,22 @@ inline GtPoseFn TwinRectLeftPoses(std::shared_ptr<const TwinGroundTruth> twin) {
 inline GtPoseFn TrajectoryRectLeftPoses(const Trajectory& T_world_left, const StereoRig& rig) {
   auto rect = std::make_shared<const Trajectory>(T_world_left.RightMultiplied(rig.T_left_rectleft()));
   return [rect](int64_t t, SE3* T) { return rect->Interpolate(t, T); };
+}
+
+/// CLI11 check of a --seed value: a decimal integer in [0, max]. (CLI11's own conversion to an
+/// unsigned type accepts "-3" as 2^64 - 3 and saturates larger numbers: a seed the user did not mean.)
+inline CLI::Validator SeedValidator(uint64_t max = UINT64_MAX) {
+  return CLI::Validator(
+      [max](std::string& text) -> std::string {
+        uint64_t v = 0;
+        const char* end = text.data() + text.size();
+        const auto r = std::from_chars(text.data(), end, v);
+        if (text.empty() || r.ec != std::errc() || r.ptr != end || v > max) {
+          return "must be an integer in [0, " + std::to_string(max) + "], got '" + text + "'";
+        }
+        return std::string();
+      },
+      "0.." + std::to_string(max), "seed");
 }
 
 CommandFn AddEvalCommand(CLI::App& app);

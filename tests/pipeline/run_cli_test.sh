@@ -281,6 +281,24 @@ EOF
     set -e
     [[ $rc -eq 2 && $msg == *"--sean map has no effect"*"'esvo'"* ]] || fail "--sean with esvo: exit $rc, $msg"
     [[ ! -e $SCRATCH/pc_bad1 && ! -e $SCRATCH/pc_bad2 ]] || fail "a refused --sean created its output folder"
+    # --seed: a negative or too large value exits 2 naming the option (CLI11 alone would wrap -3 to
+    # 2^64 - 3 or saturate); the largest uint64 is a valid seed and is recorded as given.
+    for bad in -3 18446744073709551616 1.5 7x; do
+      set +e
+      msg=$("$BIN" run "$TWIN" --seed "$bad" --out "$SCRATCH/pc_seed" 2>&1); rc=$?
+      set -e
+      [[ $rc -eq 2 && $msg == *"--seed"*"[0, 18446744073709551615]"* ]] || fail "run --seed $bad: exit $rc, $msg"
+    done
+    [[ ! -e $SCRATCH/pc_seed ]] || fail "a refused --seed created its output folder"
+    "$BIN" run "$TWIN" --seed 18446744073709551615 --print-config | grep -q "seed: 18446744073709551615" ||
+      fail "--seed 2^64-1 not recorded in the config"
+    for bad in -5 9223372036854775808; do
+      set +e
+      msg=$("$BIN" simulate --preset demo --seed "$bad" --out "$SCRATCH/pc_sim" 2>&1); rc=$?
+      set -e
+      [[ $rc -eq 2 && $msg == *"--seed"*"[0, 9223372036854775807]"* ]] || fail "simulate --seed $bad: exit $rc, $msg"
+    done
+    [[ ! -e $SCRATCH/pc_sim ]] || fail "a refused simulate --seed created its output folder"
     ;;
   failed_run)
     # A run that fails (here: a truncated event file, found mid-run) leaves the results of an

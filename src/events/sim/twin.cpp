@@ -241,6 +241,10 @@ Setup MakeSetup(const TwinOptions& o) {
   s.s1 = o.duration_s < 0.0 ? s.w1 : std::min(source.t_end_ns(), s.s0 + SecToNs(o.duration_s));
   TSB_ENSURE(s.s1 > s.s0, ConfigError, "simulated span is empty: start_s = {} s is past the end of the {:.3f} s window",
              o.start_s, NsToSec(s.w1 - s.w0));
+  if (o.duration_s > 0.0 && s.s1 < s.s0 + SecToNs(o.duration_s)) {
+    LogInfo("simulate {}: duration_s = {} s runs past the end of the trajectory {}; simulating the {:.3f} s up to it",
+            p.name, o.duration_s, s.traj_file, NsToSec(s.s1 - s.s0));
+  }
   // Knots: the source around the union of window and span (+2 s and >= 10 poses each side); the
   // spline is built from their full-precision text, exactly as LoadTwinGroundTruth rebuilds it.
   s.a0 = std::min(s.w0, s.s0);
