@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include <charconv>
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -59,6 +60,22 @@ inline CLI::Validator SeedValidator(uint64_t max = UINT64_MAX) {
         return std::string();
       },
       "0.." + std::to_string(max), "seed");
+}
+
+/// CLI11 check of a number option: finite (CLI11 converts "nan" and "inf" to doubles, and the
+/// commands use NaN for "not given", so `--duration nan` would silently mean no limit).
+inline CLI::Validator FiniteNumber() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        double v = 0.0;
+        const char* end = text.data() + text.size();
+        const auto r = std::from_chars(text.data(), end, v, std::chars_format::general);
+        if (text.empty() || r.ec != std::errc() || r.ptr != end || !std::isfinite(v)) {
+          return "must be a finite number, got '" + text + "'";
+        }
+        return std::string();
+      },
+      "", "finite");
 }
 
 CommandFn AddEvalCommand(CLI::App& app);

@@ -17,7 +17,7 @@ const EnumNames<MotionPrior>& MotionPriorNames() {
 void TrackingOptions::Check(const std::string& path) const {
   TSB_CHECK_GT(path, max_registration_points, 0);
   TSB_CHECK_GE(path, batch_size, 6);  // Eigen LM needs at least as many residuals as unknowns
-  TSB_CHECK_GE(path, max_iterations, 1);
+  TSB_CHECK_RANGE(path, max_iterations, 1, 1000);  // Eigen LM's maxfev = 8 x this must stay an int
   TSB_CHECK_GT(path, huber_threshold, 0.0);
   TSB_CHECK_GE(path, prior_max_extrapolation_ms, 0.0);
   TSB_CHECK_RANGE(path, min_valid_fraction, 0.0, 1.0);

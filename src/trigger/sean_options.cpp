@@ -31,7 +31,7 @@ const EnumNames<SeanIdleDecay>& SeanIdleDecayNames() {
 }
 
 void SeanNetworkOptions::Check(const std::string& path) const {
-  TSB_CHECK_GE(path, cell_px, 0);
+  TSB_CHECK_RANGE(path, cell_px, 0, 4096);  // 0: by resolution (see the field)
   TSB_CHECK_GT(path, input_gain, 0.0);
   TSB_CHECK_GE(path, tau, 1.0);
   TSB_CHECK_GE(path, tau_li, 1.0);
@@ -43,8 +43,8 @@ void SeanNetworkOptions::Check(const std::string& path) const {
 }
 
 void SeanLearnOptions::Check(const std::string& path) const {
-  TSB_CHECK_GE(path, replay_capacity, 0);
-  TSB_CHECK_GE(path, batch_size, 1);
+  TSB_CHECK_RANGE(path, replay_capacity, 0, 100000);
+  TSB_CHECK_RANGE(path, batch_size, 1, 4096);
   TSB_CHECK_GE(path, learn_start, 1);
   TSB_CHECK_GE(path, train_every_ticks, 1);
   TSB_CHECK_GT(path, learning_rate, 0.0);

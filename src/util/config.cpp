@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -39,8 +40,9 @@ double ReadDouble(const YAML::Node& n, const std::string& key_path) {
   if (!n.IsScalar()) TypeError(n, key_path, "a number");
   double v = 0.0;
   const std::string& s = n.Scalar();
-  if (s == ".inf" || s == "inf") return std::numeric_limits<double>::infinity();
-  if (!ParseDouble(s, &v)) TypeError(n, key_path, "a number");
+  // No option is meant to be infinite or NaN, and range checks written as `x > 0` pass +inf (and
+  // some consumers size buffers from the value): non-finite numbers are a type error here.
+  if (!ParseDouble(s, &v) || !std::isfinite(v)) TypeError(n, key_path, "a finite number");
   return v;
 }
 

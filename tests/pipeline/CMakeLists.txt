@@ -3,7 +3,7 @@ tsb_add_test(pipeline/presets SRCS presets_test.cpp LINK tsb::pipeline)
 # End-to-end `run` on a 1 s simulated twin: determinism across thread counts and a loose accuracy
 # bound (run_cli_test.sh). The twin is simulated once (fixture).
 set(TSB_PIPELINE_SCRATCH ${CMAKE_BINARY_DIR}/test_scratch/pipeline_run)
-foreach(mode twin determinism accuracy oracle sean_timing maps prior_cap print_config failed_run interrupt)
+foreach(mode twin determinism accuracy oracle sean_timing maps prior_cap print_config option_bounds failed_run interrupt)
   add_test(NAME pipeline/run_${mode}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_cli_test.sh $<TARGET_FILE:the_sean_bench> ${TSB_PIPELINE_SCRATCH} ${mode})
   set_tests_properties(pipeline/run_${mode} PROPERTIES TIMEOUT 180)
@@ -17,6 +17,7 @@ set_tests_properties(pipeline/run_maps PROPERTIES FIXTURES_REQUIRED pipeline_twi
 set_tests_properties(pipeline/run_prior_cap PROPERTIES FIXTURES_REQUIRED pipeline_twin)
 set_tests_properties(pipeline/run_print_config PROPERTIES FIXTURES_REQUIRED pipeline_twin)
 set_tests_properties(pipeline/run_failed_run PROPERTIES FIXTURES_REQUIRED pipeline_twin)
+set_tests_properties(pipeline/run_option_bounds PROPERTIES FIXTURES_REQUIRED pipeline_twin)
 # Not on the twin, but in the same scratch folder, which run_twin clears: never at the same time.
 set_tests_properties(pipeline/run_interrupt PROPERTIES FIXTURES_REQUIRED pipeline_twin)
 

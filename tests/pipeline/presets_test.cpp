@@ -61,6 +61,40 @@ TEST(Presets, SetOverridesAndStrictKeys) {
   EXPECT_THROW(ResolveRunOptions("esvo", "rpg", {}, {"novalue"}), UsageError);
 }
 
+TEST(Presets, SizeOptionsHaveSafeUpperBounds) {
+  // Options that size buffers, filters or loops: each of these values, the largest int or a huge or
+  // tiny double, used to crash a run (segfault, OpenCV assertion, out of memory) or hang it; they
+  // must be ConfigErrors naming the key, and the largest allowed value must resolve (a demo run at
+  // each bound: pipeline/run_option_bounds).
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"time_surface.decay_ms", "1000"},           {"time_surface.median_blur_kernel", "31"},
+      {"time_surface.tracking_blur_kernel", "31"}, {"time_surface.os_ts_blur_size", "63"},
+      {"adaptive_accumulation.cells_x", "1024"},   {"adaptive_accumulation.cells_y", "1024"},
+      {"mapping.aa_cells_x", "1024"},              {"mapping.aa_cells_y", "1024"},
+      {"mapping.process_event_num", "1000000"},    {"mapping.aa_process_event_num", "1000000"},
+      {"mapping.event_window_ms", "1000"},         {"mapping.virtual_view_step_ms", "1000"},
+      {"mapping.bm_step", "1024"},                 {"mapping.bm_max_disparity", "4096"},
+      {"mapping.regularization_radius", "64"},     {"mapping.sgm.block_size", "51"},
+      {"mapping.sgm.num_disparities", "1024"},     {"mapping.patch_width", "63"},
+      {"tracking.max_iterations", "1000"},         {"trigger.sean.network.cell_px", "4096"},
+      {"trigger.sean.learning.replay_capacity", "100000"}, {"trigger.sean.learning.batch_size", "4096"}};
+  for (const auto& [key, max_ok] : cases) {
+    const bool is_double = key == "time_surface.decay_ms" || key == "mapping.event_window_ms" ||
+                           key == "mapping.virtual_view_step_ms";
+    for (const std::string bad : {is_double ? std::string("1e300") : std::string("2147483647"),
+                                  is_double ? std::string("1e9") : std::string("100000000")}) {
+      try {
+        ResolveRunOptions("aa-the-sean", "dsec", {}, {key + "=" + bad});
+        ADD_FAILURE() << key << "=" << bad << " was accepted";
+      } catch (const ConfigError& e) {
+        EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+      }
+    }
+    EXPECT_NO_THROW(ResolveRunOptions("aa-the-sean", "dsec", {}, {key + "=" + max_ok})) << key << "=" << max_ok;
+  }
+  EXPECT_THROW(ResolveRunOptions("esvo", "rpg", {}, {"mapping.virtual_view_step_ms=1e-300"}), ConfigError);
+}
+
 TEST(Presets, ConfigFileOverlayAndErrorsNameTheFile) {
   testing::TempDir dir;
   WriteFileAtomic(dir / "a.yaml", "tracking:\n  batch_size: 123\n");

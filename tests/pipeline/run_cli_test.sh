@@ -300,6 +300,22 @@ EOF
     done
     [[ ! -e $SCRATCH/pc_sim ]] || fail "a refused simulate --seed created its output folder"
     ;;
+  option_bounds)
+    # The largest allowed value of the options that size buffers, filters or loops runs to the
+    # end (each of them one step beyond its bound used to crash or hang: presets_test's
+    # SizeOptionsHaveSafeUpperBounds); exit 0 and a metrics.csv.
+    [[ -f $TWIN/twin.yaml ]] || fail "no twin (fixture pipeline_twin did not run)"
+    for case in "ts-the-sean time_surface.median_blur_kernel=31" "ts-the-sean mapping.sgm.block_size=51" \
+                "ts-the-sean mapping.regularization_radius=64" "ts-the-sean trigger.sean.network.cell_px=4096" \
+                "aa-the-sean mapping.aa_cells_x=1024" "aa-the-sean mapping.bm_step=1024" \
+                "ts-the-sean mapping.virtual_view_step_ms=0.01" "ts-the-sean tracking.max_iterations=1000"; do
+      read -r method kv <<< "$case"
+      rm -rf "$SCRATCH/ob"
+      "$BIN" run "$TWIN" --method "$method" --duration 0.2 --quiet --set "$kv" --out "$SCRATCH/ob" > "$SCRATCH/ob.log" 2>&1 ||
+        { cat "$SCRATCH/ob.log" >&2; fail "$method --set $kv"; }
+      [[ -f $SCRATCH/ob/metrics.csv ]] || fail "$method --set $kv: no metrics.csv"
+    done
+    ;;
   failed_run)
     # A run that fails (here: a truncated event file, found mid-run) leaves the results of an
     # earlier run in the same --out exactly as they were: no file changed, none added (config.yaml,

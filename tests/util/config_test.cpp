@@ -77,6 +77,17 @@ TEST(Config, WrongTypesAreErrors) {
   EXPECT_NE(ErrorOf("inner: 5\n").find("mapping"), std::string::npos);
 }
 
+TEST(Config, NonFiniteNumbersAreTypeErrors) {
+  // inf passes a check such as `rate_hz > 0`; neither it nor NaN is a meaningful option value.
+  for (const char* v : {"inf", ".inf", "-inf", "nan", ".nan", "1e400"}) {
+    const std::string e = ErrorOf(std::string("inner: {rate_hz: ") + v + "}\n");
+    EXPECT_NE(e.find("inner.rate_hz"), std::string::npos) << v << ": " << e;
+    EXPECT_NE(e.find("expected a finite number"), std::string::npos) << v << ": " << e;
+  }
+  EXPECT_NE(ErrorOf("inner: {values: [1, nan]}\n").find("inner.values[1]"), std::string::npos);
+  EXPECT_EQ(ErrorOf("inner: {rate_hz: 1e300}\n"), "");
+}
+
 TEST(Config, EnumListsAllowedValues) {
   const std::string e = ErrorOf("color: green\n");
   EXPECT_NE(e.find("color"), std::string::npos) << e;
