@@ -157,6 +157,15 @@ TEST(Twin, RejectsAliasingTexturesAndBadSpans) {
   EXPECT_THROW(SimulateTwin(o, dir.path()), ConfigError);
   EXPECT_THROW(PresetOptions("rpg_boxes"), UsageError);
   EXPECT_THROW(SimulateTwin("rpg_box", dir.path(), "scene: {no_such_key: 1}"), ConfigError);
+  // A 1e12 m room used to hang the scene survey: scene sizes are bounded (1 km), named in the error.
+  o = Short("rpg_box", 0.0, 0.1);
+  o.scene.room_half_width_m = 1e12;
+  try {
+    SimulateTwin(o, dir.path());
+    ADD_FAILURE() << "a 1e12 m room was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("scene.room_half_width_m"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Twin, EstimateListsEveryPreset) {

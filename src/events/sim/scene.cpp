@@ -20,27 +20,36 @@ const EnumNames<SceneKind>& SceneKindNames() {
 }
 
 void SceneOptions::Check(const std::string& path) const {
-  TSB_CHECK_GT(path, near_m, 0.0);
-  TSB_CHECK_GT(path, target_distance_m, 0.0);
-  TSB_CHECK_GT(path, support_distance_m, 0.0);
-  TSB_CHECK_GT(path, room_half_width_m, 0.0);
-  TSB_CHECK_GT(path, back_wall_margin_m, 0.0);
+  // Sizes beyond 1 km make no twin of these datasets (DSEC: 4-80 m, 150 m ahead); at 1e12 m the
+  // scene survey did not finish.
+  constexpr double kMax = 1000.0;
+#define TSB_CHECK_METRES(field, lo)                                                              \
+  TSB_CHECK_OPTION((field) > (lo) && (field) <= kMax, path, field, "in (" #lo ", 1000] m")
+#define TSB_CHECK_METRES_GE(field, lo)                                                           \
+  TSB_CHECK_OPTION((field) >= (lo) && (field) <= kMax, path, field, "in [" #lo ", 1000] m")
+  TSB_CHECK_METRES(near_m, 0.0);
+  TSB_CHECK_METRES(target_distance_m, 0.0);
+  TSB_CHECK_METRES(support_distance_m, 0.0);
+  TSB_CHECK_METRES(room_half_width_m, 0.0);
+  TSB_CHECK_METRES(back_wall_margin_m, 0.0);
   TSB_CHECK_RANGE(path, num_objects, 0, 200);
-  TSB_CHECK_GT(path, room_margin_m, 0.0);
-  TSB_CHECK_GT(path, room_front_margin_m, 0.0);
-  TSB_CHECK_GT(path, camera_height_m, 0.0);
-  TSB_CHECK_GT(path, setback_min_m, car_offset_m + 1.5);
-  TSB_CHECK_OPTION(setback_max_m >= setback_min_m, path, setback_max_m, ">= setback_min_m");
-  TSB_CHECK_GT(path, facade_height_min_m, 0.0);
-  TSB_CHECK_OPTION(facade_height_max_m >= facade_height_min_m, path, facade_height_max_m, ">= facade_height_min_m");
+  TSB_CHECK_METRES(room_margin_m, 0.0);
+  TSB_CHECK_METRES(room_front_margin_m, 0.0);
+  TSB_CHECK_METRES(camera_height_m, 0.0);
+  TSB_CHECK_METRES(setback_min_m, car_offset_m + 1.5);
+  TSB_CHECK_METRES_GE(setback_max_m, setback_min_m);
+  TSB_CHECK_METRES(facade_height_min_m, 0.0);
+  TSB_CHECK_METRES_GE(facade_height_max_m, facade_height_min_m);
   TSB_CHECK_RANGE(path, facade_gap_prob, 0.0, 1.0);
-  TSB_CHECK_GT(path, car_offset_m, 1.0);
+  TSB_CHECK_METRES(car_offset_m, 1.0);
   TSB_CHECK_RANGE(path, car_prob, 0.0, 1.0);
-  TSB_CHECK_GT(path, pole_spacing_m, 1.0);
-  TSB_CHECK_GE(path, segment_max_m, 2.0);
+  TSB_CHECK_METRES(pole_spacing_m, 1.0);
+  TSB_CHECK_METRES_GE(segment_max_m, 2.0);
   TSB_CHECK_RANGE(path, segment_max_turn_deg, 0.5, 45.0);
-  TSB_CHECK_GE(path, extend_ahead_m, 0.0);
-  TSB_CHECK_GE(path, extend_behind_m, 0.0);
+  TSB_CHECK_METRES_GE(extend_ahead_m, 0.0);
+  TSB_CHECK_METRES_GE(extend_behind_m, 0.0);
+#undef TSB_CHECK_METRES
+#undef TSB_CHECK_METRES_GE
 }
 
 double ScenePlane::Distance(const Vec3& p) const {
