@@ -166,6 +166,18 @@ TEST(Twin, RejectsAliasingTexturesAndBadSpans) {
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("scene.room_half_width_m"), std::string::npos) << e.what();
   }
+  // A scene without objects is a configuration error (exit 2) naming the option, not a data error.
+  o = Short("rpg_box", 0.0, 0.1);
+  o.scene.num_objects = 0;
+  try {
+    SimulateTwin(o, dir.path());
+    ADD_FAILURE() << "a scene without objects was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("scene.num_objects = 0"), std::string::npos) << e.what();
+  }
+  o = Short("rpg_box", 0.0, 0.1);
+  o.render.max_motion_px = 1e-300;  // did not finish a 0.05 s twin in 60 s
+  EXPECT_THROW(SimulateTwin(o, dir.path()), ConfigError);
 }
 
 TEST(Twin, EstimateListsEveryPreset) {

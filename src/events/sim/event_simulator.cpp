@@ -46,8 +46,9 @@ void SensorOptions::Check(const std::string& path) const {
 }
 
 void RenderOptions::Check(const std::string& path) const {
-  TSB_CHECK_GT(path, max_motion_px, 0.0);
-  TSB_CHECK_LE(path, max_motion_px, 0.5);
+  // ESIM's lambda. At 1e-300 px a 0.05 s demo twin did not finish in 60 s (every render at the
+  // minimum step); 0.01 px is 50x finer than the default.
+  TSB_CHECK_RANGE(path, max_motion_px, 0.01, 0.5);
   TSB_CHECK_GT(path, min_interval_us, 0.0);
   TSB_CHECK_GT(path, max_interval_ms, 0.0);
   TSB_CHECK_OPTION(max_interval_ms * 1000.0 >= min_interval_us, path, max_interval_ms, ">= min_interval_us");

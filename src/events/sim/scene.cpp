@@ -371,8 +371,10 @@ Scene BuildRpg(SceneKind kind, const std::vector<SE3>& path, const SceneOptions&
     default:
       TSB_ASSERT(false);
   }
-  TSB_ENSURE(s.planes.size() > shell, DataError, "scene {}: no object could be placed {} m away from the path",
-             s.kind, o.near_m);
+  TSB_ENSURE(s.planes.size() > shell, ConfigError,
+             "scene {}: no object could be placed {} m away from the path (options scene.num_objects = {}, "
+             "scene.near_m = {})",
+             s.kind, o.near_m, o.num_objects, o.near_m);
   s.sky_log = std::log(0.5);
   return s;
 }
