@@ -12,11 +12,15 @@ Exit status 1 when any case is not clean.
 Usage:
   /usr/bin/python3 scripts/fuzz_options.py TWIN [--methods ts-the-sean aa-the-sean] [--jobs 2]
   /usr/bin/python3 scripts/fuzz_options.py --simulate [--jobs 2]
+  ... [--keys REGEX] [--sample K --seed S]   only matching keys; a seeded sample of K cases
+                                             (ctest: pipeline/fuzz_options)
 """
 
 import argparse
 import concurrent.futures
 import os
+import random
+import re
 import shutil
 import signal
 import subprocess
@@ -76,6 +80,9 @@ def main():
     ap.add_argument("--duration", type=float, default=0.3, help="seconds of the sequence (run) or simulated")
     ap.add_argument("--timeout", type=float, default=30.0)
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    ap.add_argument("--keys", default="", help="only keys matching this regular expression")
+    ap.add_argument("--sample", type=int, default=0, help="run a seeded sample of this many cases (0: all)")
+    ap.add_argument("--seed", type=int, default=0, help="seed of --sample")
     args = ap.parse_args()
     if not args.simulate and not args.twin:
         ap.error("give TWIN, or --simulate")
@@ -113,6 +120,10 @@ def main():
                                   [args.binary, "run", args.twin, "--method", method, "--duration", str(args.duration),
                                    "--quiet", "--set", "%s=%s" % (key, v), "--out", os.path.join(scratch, "o%d" % n)]))
 
+    if args.keys:
+        cases = [c for c in cases if re.search(args.keys, c[0].split()[1].split("=")[0])]
+    if 0 < args.sample < len(cases):
+        cases = random.Random(args.seed).sample(cases, args.sample)
     bad = []
     try:
         with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:

@@ -27,3 +27,10 @@ add_test(NAME pipeline/corrupt_inputs
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/corrupt_inputs_test.py $<TARGET_FILE:the_sean_bench>
                  ${TSB_PIPELINE_SCRATCH}/twin ${TSB_PIPELINE_SCRATCH}/corrupt 16 1)
 set_tests_properties(pipeline/corrupt_inputs PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED pipeline_twin)
+
+# A seeded sample of scripts/fuzz_options.py (every numeric option key at extreme values): each run
+# either runs or is a config error, none crashes or hangs.
+add_test(NAME pipeline/fuzz_options
+         COMMAND /usr/bin/python3 -B ${CMAKE_SOURCE_DIR}/scripts/fuzz_options.py ${TSB_PIPELINE_SCRATCH}/twin
+                 --binary $<TARGET_FILE:the_sean_bench> --sample 120 --seed 1 --jobs 1 --timeout 60 --duration 0.2)
+set_tests_properties(pipeline/fuzz_options PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED pipeline_twin)
