@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 
 #include "testing/test_utils.hpp"
 #include "the_sean/events/sequence.hpp"
@@ -157,24 +158,21 @@ TEST(Twin, RejectsAliasingTexturesAndBadSpans) {
   EXPECT_THROW(SimulateTwin(o, dir.path()), ConfigError);
   EXPECT_THROW(PresetOptions("rpg_boxes"), UsageError);
   EXPECT_THROW(SimulateTwin("rpg_box", dir.path(), "scene: {no_such_key: 1}"), ConfigError);
-  // A 1e12 m room used to hang the scene survey: scene sizes are bounded (1 km), named in the error.
-  o = Short("rpg_box", 0.0, 0.1);
-  o.scene.room_half_width_m = 1e12;
-  try {
-    SimulateTwin(o, dir.path());
-    ADD_FAILURE() << "a 1e12 m room was accepted";
-  } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("scene.room_half_width_m"), std::string::npos) << e.what();
-  }
-  // A scene without objects is a configuration error (exit 2) naming the option, not a data error.
-  o = Short("rpg_box", 0.0, 0.1);
-  o.scene.num_objects = 0;
-  try {
-    SimulateTwin(o, dir.path());
-    ADD_FAILURE() << "a scene without objects was accepted";
-  } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("scene.num_objects = 0"), std::string::npos) << e.what();
-  }
+  // A ConfigError (exit 2) whose message holds `text`, for options changed by `edit`.
+  auto expect_config_error = [&](const std::function<void(TwinOptions*)>& edit, const std::string& text) {
+    TwinOptions t = Short("rpg_box", 0.0, 0.1);
+    edit(&t);
+    try {
+      SimulateTwin(t, dir.path());
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
+    }
+  };
+  // A 1e12 m room used to hang the scene survey: scene sizes are bounded (1 km).
+  expect_config_error([](TwinOptions* t) { t->scene.room_half_width_m = 1e12; }, "scene.room_half_width_m");
+  // A scene without objects is a configuration error naming the option, not a data error.
+  expect_config_error([](TwinOptions* t) { t->scene.num_objects = 0; }, "scene.num_objects = 0");
   o = Short("rpg_box", 0.0, 0.1);
   o.render.max_motion_px = 1e-300;  // did not finish a 0.05 s twin in 60 s
   EXPECT_THROW(SimulateTwin(o, dir.path()), ConfigError);
