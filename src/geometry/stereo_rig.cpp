@@ -27,8 +27,12 @@ bool AllFinite(const CameraIntrinsics& c) {
 }
 
 void ValidateCamera(const CameraIntrinsics& c, const std::string& name, const char* which) {
-  TSB_ENSURE(c.width > 0 && c.height > 0, DataError, "{}: {} camera has image size {}x{}", name, which, c.width,
-             c.height);
+  // Event coordinates are 16-bit and OpenCV's remap needs sizes below 2^15; event sensors are at
+  // most 1280 x 720 today.
+  constexpr int kMaxSensorPx = 8192;
+  TSB_ENSURE(c.width > 0 && c.height > 0 && c.width <= kMaxSensorPx && c.height <= kMaxSensorPx, DataError,
+             "{}: {} camera has image size {}x{} (each side must be in 1..{})", name, which, c.width, c.height,
+             kMaxSensorPx);
   TSB_ENSURE(AllFinite(c), DataError, "{}: {} camera has non-finite intrinsics or distortion", name, which);
   TSB_ENSURE(c.fx > 0 && c.fy > 0, DataError, "{}: {} camera has focal lengths fx={} fy={} (must be > 0)", name,
              which, c.fx, c.fy);
@@ -75,8 +79,8 @@ SE3 StereoRig::T_left_rectleft() const {
 void StereoRig::Validate(const std::string& name) const {
   ValidateCamera(left, name, "left");
   ValidateCamera(right, name, "right");
-  TSB_ENSURE(rect_width > 0 && rect_height > 0, DataError, "{}: rectified image size {}x{}", name, rect_width,
-             rect_height);
+  TSB_ENSURE(rect_width > 0 && rect_height > 0 && rect_width <= 8192 && rect_height <= 8192, DataError,
+             "{}: rectified image size {}x{} (each side must be in 1..8192)", name, rect_width, rect_height);
   ValidateRotation(R_rect_left, name, "left rectification matrix");
   ValidateRotation(R_rect_right, name, "right rectification matrix");
   ValidateRotation(T_right_left.linear(), name, "T_right_left rotation");

@@ -191,6 +191,13 @@ TEST(Calibration, ValidateRejectsInconsistentRigs) {
     r.R_rect_left(0, 0) += 1e-3;
     ExpectDataError([&] { r.Validate("rig_e"); }, {"rig_e", "left rectification matrix"});
   }
+  {
+    // A 100000 px wide sensor used to reach OpenCV's remap (sizes < 2^15) after minutes of LUT work.
+    StereoRig r = good;
+    r.left.width = 100000;
+    r.left.cx = 50000;
+    ExpectDataError([&] { r.Validate("rig_f"); }, {"rig_f", "left camera has image size 100000x", "1..8192"});
+  }
 }
 
 // ------------------------------------------------------------------------------------------------
