@@ -89,6 +89,7 @@ CommandFn AddMapCommand(CLI::App& app) {
     open.format = EnumFromString<DatasetFormat, UsageError>(a->format, DatasetFormatNames(), "--format");
     open.calib = a->calib;
     const Sequence seq = OpenSequence(a->seq, open);
+    WarnOnPoorRectification(seq.rect_left, seq.rect_right, seq.calib_source);
     const std::string twin_dir = a->twin.empty() ? TwinDirOf(a->seq) : a->twin;
     TSB_ENSURE(FileExists(JoinPath(twin_dir, "twin.yaml")), UsageError,
                "map scores against a digital twin's exact depth: no twin.yaml in {} (use --twin)", twin_dir);

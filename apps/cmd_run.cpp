@@ -97,6 +97,7 @@ CommandFn AddRunCommand(CLI::App& app) {
     TSB_ENSURE(!seq_path.empty(), UsageError, "no sequence given (positional argument or --sequence-config)");
     const Sequence seq = OpenSequence(seq_path, open);
     if (seq_name.empty()) seq_name = seq.name;
+    WarnOnPoorRectification(seq.rect_left, seq.rect_right, seq.calib_source);
 
     std::vector<std::string> sets = a->sets;
     if (!a->sean.empty()) sets.insert(sets.begin(), "trigger.sean_scope=" + a->sean);

@@ -9,9 +9,11 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <functional>
 #include <memory>
 #include <string>
+#include <utility>
 
 #include "the_sean/events/sim/twin.hpp"
 #include "the_sean/geometry/stereo_rig.hpp"
@@ -76,6 +78,23 @@ inline CLI::Validator FiniteNumber() {
         return std::string();
       },
       "", "finite");
+}
+
+/// Warns on stderr (one line per camera) when the rectification maps put fewer than half of a
+/// sensor's pixels inside the rectified image: the calibration (distortion, rectification, the
+/// wrong file) is then almost certainly off, and a run would track nothing without saying why.
+inline void WarnOnPoorRectification(const RectificationMaps& left, const RectificationMaps& right,
+                                    const std::string& calib_source) {
+  for (const auto& [maps, which] : {std::pair<const RectificationMaps*, const char*>{&left, "left"},
+                                    std::pair<const RectificationMaps*, const char*>{&right, "right"}}) {
+    const double f = maps->InsideFraction();
+    if (f < 0.5) {
+      std::fprintf(stderr,
+                   "the_sean_bench: warning: the calibration (%s) maps only %.1f %% of the %s sensor's pixels "
+                   "into the rectified image; check its distortion and rectification\n",
+                   calib_source.c_str(), 100.0 * f, which);
+    }
+  }
 }
 
 CommandFn AddEvalCommand(CLI::App& app);

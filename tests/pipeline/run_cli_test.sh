@@ -299,6 +299,27 @@ EOF
       [[ $rc -eq 2 && $msg == *"--seed"*"[0, 9223372036854775807]"* ]] || fail "simulate --seed $bad: exit $rc, $msg"
     done
     [[ ! -e $SCRATCH/pc_sim ]] || fail "a refused simulate --seed created its output folder"
+    # A calibration whose distortion throws every pixel out of the rectified image: the run warns
+    # (one line naming the camera) instead of silently tracking nothing; a sound one does not warn.
+    rm -rf "$SCRATCH/pc_badcal"
+    cp -r "$TWIN" "$SCRATCH/pc_badcal"
+    /usr/bin/python3 - "$SCRATCH/pc_badcal/calib/left.yaml" <<'PYEOF2'
+import re, sys
+p = sys.argv[1]
+s = open(p).read()
+i = s.index("distortion_coefficients:")
+j = s.index("data: [", i) + len("data: [")
+k = s.index(",", j)
+open(p, "w").write(s[:j] + "1e30" + s[k:])
+PYEOF2
+    "$BIN" run "$SCRATCH/pc_badcal" --duration 0.2 --quiet --out "$SCRATCH/pc_badcal_out" > /dev/null 2> "$SCRATCH/pc_badcal.err" ||
+      fail "run with the bad calibration failed: $(cat "$SCRATCH/pc_badcal.err")"
+    grep -q "warning: .* maps only 0.0 % of the left sensor's pixels" "$SCRATCH/pc_badcal.err" ||
+      fail "no rectification warning: $(cat "$SCRATCH/pc_badcal.err")"
+    ! grep -q "of the right sensor" "$SCRATCH/pc_badcal.err" || fail "warned about the sound right camera"
+    "$BIN" run "$TWIN" --duration 0.2 --quiet --out "$SCRATCH/pc_goodcal_out" > /dev/null 2> "$SCRATCH/pc_goodcal.err" ||
+      fail "run on the twin"
+    ! grep -q "warning" "$SCRATCH/pc_goodcal.err" || fail "a sound calibration warned: $(cat "$SCRATCH/pc_goodcal.err")"
     ;;
   option_bounds)
     # The largest allowed value of the options that size buffers, filters or loops runs to the

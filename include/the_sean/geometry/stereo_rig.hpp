@@ -56,6 +56,14 @@ struct RectificationMaps {
   /// image > 0.999, as ESVO builds it), else 0.
   cv::Mat valid_mask;
 
+  /// Share of the raw sensor's pixels that land inside the rectified image (finite raw_to_rect);
+  /// near 1 for a sound calibration, small when the distortion or rectification is wrong.
+  double InsideFraction() const {
+    std::size_t inside = 0;
+    for (float x : raw_to_rect_x) inside += x == x ? 1 : 0;
+    return raw_to_rect_x.empty() ? 0.0 : static_cast<double>(inside) / static_cast<double>(raw_to_rect_x.size());
+  }
+
   bool RawToRect(int x, int y, float* xr, float* yr) const {
     const std::size_t i = static_cast<std::size_t>(y) * raw_width + x;
     *xr = raw_to_rect_x[i];
