@@ -25,9 +25,12 @@ CommandFn AddEvalCommand(CLI::App& app) {
   sub->add_option("--est", args->est, "estimated trajectory (TUM)")->required();
   sub->add_option("--align", args->align, "alignment: none|se3|sim3|origin (evo: -a = se3, -as = sim3, --align_origin)")
       ->capture_default_str();
-  sub->add_option("--t-max-diff", args->t_max_diff, "max |dt| for associating poses [s]")->capture_default_str()->check(FiniteNumber());
+  sub->add_option("--t-max-diff", args->t_max_diff, "max |dt| for associating poses [s]")
+      ->capture_default_str()
+      ->check(FiniteNumber());
   sub->add_option("--t-offset", args->t_offset, "constant offset added to the estimate's stamps [s]")
-      ->capture_default_str()->check(FiniteNumber());
+      ->capture_default_str()
+      ->check(FiniteNumber());
   sub->add_flag("--json", args->json, "print one JSON object {pairs, rmse, mean, median, std, min, max} in metres (6 decimals, as evo prints)");
   return [args]() {
     ApeOptions options;

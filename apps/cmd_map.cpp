@@ -74,8 +74,11 @@ CommandFn AddMapCommand(CLI::App& app) {
   sub->add_option("--twin", a->twin, "twin folder with twin.yaml (default: the sequence folder)");
   sub->add_option("--calib", a->calib, "calibration override");
   sub->add_option("--format", a->format, "auto|dsec|mvsec|rpg")->capture_default_str();
-  sub->add_option("--t-start", a->t_start, "start [s] relative to the first event")->capture_default_str()->check(FiniteNumber());
-  sub->add_option("--t-end", a->t_end, "end [s] relative to the first event (default: last event)")->check(FiniteNumber());
+  sub->add_option("--t-start", a->t_start, "start [s] relative to the first event")
+      ->capture_default_str()
+      ->check(FiniteNumber());
+  sub->add_option("--t-end", a->t_end, "end [s] relative to the first event (default: last event)")
+      ->check(FiniteNumber());
   sub->add_option("--threads", a->threads, "worker threads (results do not depend on it)")->capture_default_str();
   sub->add_option("--points-csv", a->points_csv,
                   "also write every published point (t,u,v,z,z_gt,rel_err,near_edge,sigma,age) to this CSV (diagnostics)");

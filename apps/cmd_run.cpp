@@ -50,9 +50,12 @@ CommandFn AddRunCommand(CLI::App& app) {
   sub->add_option("--gt", a->gt, "ground truth TUM file (T_world_left); default: the dataset's or twin's own");
   sub->add_option("--calib", a->calib, "calibration override (cam_to_cam.yaml, camchain yaml, or folder with left/right.yaml)");
   sub->add_option("--format", a->format, "auto|dsec|mvsec|rpg")->capture_default_str();
-  sub->add_option("--t-start", a->t_start, "start [s] relative to the first event (default: first event)")->check(FiniteNumber());
-  sub->add_option("--t-end", a->t_end, "end [s] relative to the first event (default: last event)")->check(FiniteNumber());
-  sub->add_option("--duration", a->duration, "process at most this many seconds from the start of the window [s]")->check(FiniteNumber());
+  sub->add_option("--t-start", a->t_start, "start [s] relative to the first event (default: first event)")
+      ->check(FiniteNumber());
+  sub->add_option("--t-end", a->t_end, "end [s] relative to the first event (default: last event)")
+      ->check(FiniteNumber());
+  sub->add_option("--duration", a->duration, "process at most this many seconds from the start of the window [s]")
+      ->check(FiniteNumber());
   sub->add_option("--sequence-config", a->sequence_config,
                   "configs/sequences entry (name or file): path, window and GT under --data-root");
   sub->add_option("--data-root", a->data_root, "root folder of the datasets for --sequence-config");

@@ -26,16 +26,21 @@ CommandFn AddSimulateCommand(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("simulate", "simulate a digital twin of a paper sequence");
   sub->add_option("--preset", a->preset, "twin preset (see --list)");
   sub->add_option("--out", a->out, "output folder (created)");
-  sub->add_option("--duration", a->duration, "simulated length [s] (default: to the end of the evaluation window)")->check(FiniteNumber());
-  sub->add_option("--start", a->start, "start, from the beginning of the evaluation window [s]")->capture_default_str()->check(FiniteNumber());
+  CLI::Option* duration_opt =
+      sub->add_option("--duration", a->duration, "simulated length [s] (default: to the end of the evaluation window)")
+          ->check(FiniteNumber());
+  sub->add_option("--start", a->start, "start, from the beginning of the evaluation window [s]")
+      ->capture_default_str()
+      ->check(FiniteNumber());
   CLI::Option* seed_opt =
       sub->add_option("--seed", a->seed, "one seed for scene, textures and noise (default: the preset's)")
           ->check(SeedValidator(INT64_MAX));  // twin.yaml stores seeds as int64
   sub->add_option("--config", a->config, "YAML file overlaid on the preset's options (keys of twin.yaml's 'options')");
   sub->add_flag("--clean", a->clean, "ideal sensor: no threshold mismatch, refractory period, leak, shot noise, hot pixels");
-  CLI::Option* threads_opt = sub->add_option("--threads", a->threads, "worker threads (default: all cores; results do not depend on it)");
+  CLI::Option* threads_opt =
+      sub->add_option("--threads", a->threads, "worker threads (default: all cores; results do not depend on it)");
   sub->add_flag("--list", a->list, "list the presets with their duration and expected event count");
-  return [a, seed_opt, threads_opt]() -> int {
+  return [a, duration_opt, seed_opt, threads_opt]() -> int {
     if (a->list) {
       std::printf("%-22s %-6s %-9s %10s %12s  %s\n", "preset", "format", "sensor", "duration_s", "exp_events",
                   "description");
@@ -59,7 +64,7 @@ CommandFn AddSimulateCommand(CLI::App& app) {
                  a->preset);
     }
     o.start_s = a->start;
-    if (a->duration >= 0.0) {
+    if (duration_opt->count() > 0) {  // (a negative value used to mean "not given")
       TSB_ENSURE(a->duration > 0.0, UsageError, "simulate: --duration must be > 0, got {}", a->duration);
       o.duration_s = a->duration;
     }
@@ -67,7 +72,8 @@ CommandFn AddSimulateCommand(CLI::App& app) {
     if (a->clean) o.events.clean = true;
     TSB_ENSURE(threads_opt->count() == 0 || a->threads >= 1, UsageError, "simulate: --threads must be >= 1, got {}",
                a->threads);
-    o.threads = threads_opt->count() > 0 ? a->threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    o.threads =
+        threads_opt->count() > 0 ? a->threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     const TwinResult r = SimulateTwin(o, a->out);
     std::printf("%s: %s, %.3f s simulated in %.1f s wall\n", r.preset.c_str(), r.dir.c_str(),
                 NsToSec(r.t_end_ns - r.t_begin_ns), r.generation_s);

@@ -299,6 +299,15 @@ EOF
       [[ $rc -eq 2 && $msg == *"--seed"*"[0, 9223372036854775807]"* ]] || fail "simulate --seed $bad: exit $rc, $msg"
     done
     [[ ! -e $SCRATCH/pc_sim ]] || fail "a refused simulate --seed created its output folder"
+    # Numbers must be finite, and simulate --duration < 0 is an error (it used to mean "not given").
+    for bad in "run $TWIN --duration nan" "run $TWIN --t-start inf" "simulate --preset demo --duration -5" \
+               "simulate --preset demo --threads 0" "run $TWIN --set time_surface.decay_ms=inf"; do
+      set +e
+      msg=$("$BIN" $bad --out "$SCRATCH/pc_num" 2>&1); rc=$?
+      set -e
+      [[ $rc -eq 2 && $(grep -c "error:" <<< "$msg") -eq 1 ]] || fail "$bad: exit $rc, $msg"
+    done
+    [[ ! -e $SCRATCH/pc_num ]] || fail "a refused number created its output folder"
     # A calibration whose distortion throws every pixel out of the rectified image: the run warns
     # (one line naming the camera) instead of silently tracking nothing; a sound one does not warn.
     rm -rf "$SCRATCH/pc_badcal"
