@@ -6,7 +6,6 @@
 
 #include <CLI/CLI.hpp>
 
-#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -19,6 +18,7 @@
 #include "the_sean/geometry/stereo_rig.hpp"
 #include "the_sean/geometry/trajectory.hpp"
 #include "the_sean/util/fs.hpp"
+#include "the_sean/util/parse.hpp"
 
 namespace the_sean::apps {
 
@@ -55,8 +55,7 @@ inline CLI::Validator SeedValidator(uint64_t max = UINT64_MAX) {
       [max](std::string& text) -> std::string {
         uint64_t v = 0;
         const char* end = text.data() + text.size();
-        const auto r = std::from_chars(text.data(), end, v);
-        if (text.empty() || r.ec != std::errc() || r.ptr != end || v > max) {
+        if (text.empty() || ParseInt(text.data(), end, &v) != end || v > max) {
           return "must be an integer in [0, " + std::to_string(max) + "], got '" + text + "'";
         }
         return std::string();
@@ -70,9 +69,7 @@ inline CLI::Validator FiniteNumber() {
   return CLI::Validator(
       [](std::string& text) -> std::string {
         double v = 0.0;
-        const char* end = text.data() + text.size();
-        const auto r = std::from_chars(text.data(), end, v, std::chars_format::general);
-        if (text.empty() || r.ec != std::errc() || r.ptr != end || !std::isfinite(v)) {
+        if (!ParseDouble(text, &v) || !std::isfinite(v)) {
           return "must be a finite number, got '" + text + "'";
         }
         return std::string();

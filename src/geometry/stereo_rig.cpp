@@ -26,10 +26,11 @@ bool AllFinite(const CameraIntrinsics& c) {
   return ok;
 }
 
+// Largest raw or rectified image side [px]: event coordinates are 16-bit and OpenCV's remap needs
+// sizes below 2^15; event sensors are at most 1280 x 720 today.
+constexpr int kMaxSensorPx = 8192;
+
 void ValidateCamera(const CameraIntrinsics& c, const std::string& name, const char* which) {
-  // Event coordinates are 16-bit and OpenCV's remap needs sizes below 2^15; event sensors are at
-  // most 1280 x 720 today.
-  constexpr int kMaxSensorPx = 8192;
   TSB_ENSURE(c.width > 0 && c.height > 0 && c.width <= kMaxSensorPx && c.height <= kMaxSensorPx, DataError,
              "{}: {} camera has image size {}x{} (each side must be in 1..{})", name, which, c.width, c.height,
              kMaxSensorPx);
@@ -79,8 +80,9 @@ SE3 StereoRig::T_left_rectleft() const {
 void StereoRig::Validate(const std::string& name) const {
   ValidateCamera(left, name, "left");
   ValidateCamera(right, name, "right");
-  TSB_ENSURE(rect_width > 0 && rect_height > 0 && rect_width <= 8192 && rect_height <= 8192, DataError,
-             "{}: rectified image size {}x{} (each side must be in 1..8192)", name, rect_width, rect_height);
+  TSB_ENSURE(rect_width > 0 && rect_height > 0 && rect_width <= kMaxSensorPx && rect_height <= kMaxSensorPx,
+             DataError, "{}: rectified image size {}x{} (each side must be in 1..{})", name, rect_width, rect_height,
+             kMaxSensorPx);
   ValidateRotation(R_rect_left, name, "left rectification matrix");
   ValidateRotation(R_rect_right, name, "right rectification matrix");
   ValidateRotation(T_right_left.linear(), name, "T_right_left rotation");

@@ -16,7 +16,7 @@ const EnumNames<FusionStrategy>& FusionStrategyNames() {
 void SgmOptions::Check(const std::string& path) const {
   TSB_CHECK_OPTION(num_disparities > 0 && num_disparities <= 1024 && num_disparities % 16 == 0, path, num_disparities,
                    "a multiple of 16 in [16, 1024] (cv::StereoSGBM)");
-  TSB_CHECK_OPTION(block_size >= 1 && block_size <= 51 && block_size % 2 == 1, path, block_size, "odd and in [1, 51]");
+  TSB_CHECK_ODD_RANGE(path, block_size, 1, 51);
   TSB_CHECK_GE(path, p1, 0);
   TSB_CHECK_OPTION(p2 > p1, path, p2, "> p1");
   TSB_CHECK_RANGE(path, uniqueness_ratio, 0, 100);
@@ -34,9 +34,8 @@ void MappingOptions::Check(const std::string& path) const {
   TSB_CHECK_OPTION(event_window_ms > 0.0 && event_window_ms <= 1000.0, path, event_window_ms, "in (0, 1000] ms");
   TSB_CHECK_RANGE(path, max_involved_events, 1, 10000000);
   TSB_CHECK_RANGE(path, virtual_view_step_ms, 0.01, 1000.0);
-  TSB_CHECK_OPTION(patch_width >= 3 && patch_width <= 63 && patch_width % 2 == 1, path, patch_width, "odd and in [3, 63]");
-  TSB_CHECK_OPTION(patch_height >= 1 && patch_height <= 63 && patch_height % 2 == 1, path, patch_height,
-                   "odd and in [1, 63]");
+  TSB_CHECK_ODD_RANGE(path, patch_width, 3, 63);
+  TSB_CHECK_ODD_RANGE(path, patch_height, 1, 63);
   TSB_CHECK_GE(path, bm_min_disparity, 0);
   TSB_CHECK_OPTION(bm_max_disparity > bm_min_disparity && bm_max_disparity <= 4096, path, bm_max_disparity,
                    "> bm_min_disparity and <= 4096");
@@ -63,10 +62,8 @@ void MappingOptions::Check(const std::string& path) const {
   TSB_CHECK_GE(path, publish_min_points, 0);
   TSB_CHECK_RANGE(path, aa_process_event_num, 1, 1000000);
   TSB_CHECK_GE(path, min_step_points, 0);
-  TSB_CHECK_OPTION(temporal_patch_rows >= 1 && temporal_patch_rows <= 63 && temporal_patch_rows % 2 == 1, path,
-                   temporal_patch_rows, "odd and in [1, 63]");
-  TSB_CHECK_OPTION(temporal_patch_cols >= 3 && temporal_patch_cols <= 63 && temporal_patch_cols % 2 == 1, path,
-                   temporal_patch_cols, "odd and in [3, 63]");
+  TSB_CHECK_ODD_RANGE(path, temporal_patch_rows, 1, 63);
+  TSB_CHECK_ODD_RANGE(path, temporal_patch_cols, 3, 63);
   TSB_CHECK_GT(path, residual_vis_threshold_ln, 0.0);
   TSB_CHECK_GT(path, stdvar_vis_threshold_ln, 0.0);
   TSB_CHECK_GE(path, max_fusion_frames_ln, 1);

@@ -10,14 +10,11 @@ const EnumNames<TimeSurfaceMode>& TimeSurfaceModeNames() {
 }
 
 void TimeSurfaceOptions::Check(const std::string& path) const {
-  // The decay lookup table has ~6 tau / min(tau / 1024, 1 us) entries: 6 M at 1 s.
-  TSB_CHECK_OPTION(decay_ms > 0.0 && decay_ms <= 1000.0, path, decay_ms, "in (0, 1000] ms");
+  TSB_CHECK_OPTION(decay_ms > 0.0 && decay_ms <= kMaxTimeSurfaceDecayMs, path, decay_ms, "in (0, 1000] ms");
   // Upper bounds here and below: far beyond every published setting, and below the sizes at which
   // OpenCV's filters or our buffers fail (each found by running with the largest int).
-  TSB_CHECK_OPTION(median_blur_kernel >= 1 && median_blur_kernel <= 31 && median_blur_kernel % 2 == 1, path,
-                   median_blur_kernel, "odd and in [1, 31]");
-  TSB_CHECK_OPTION(tracking_blur_kernel >= 1 && tracking_blur_kernel <= 31 && tracking_blur_kernel % 2 == 1, path,
-                   tracking_blur_kernel, "odd and in [1, 31]");
+  TSB_CHECK_ODD_RANGE(path, median_blur_kernel, 1, 31);
+  TSB_CHECK_ODD_RANGE(path, tracking_blur_kernel, 1, 31);
   TSB_CHECK_RANGE(path, os_ts_blur_size, 1, 63);
 }
 

@@ -39,8 +39,8 @@ void ActiveEventSurface::Clear() { std::fill(last_ns_.begin(), last_ns_.end(), k
 // ---------------------------------------------------------------------------------------------
 
 TimeSurfaceLut::TimeSurfaceLut(double decay_ms) {
-  TSB_ENSURE(decay_ms > 0.0 && decay_ms <= 1000.0, ConfigError, "time surface: decay_ms must be in (0, 1000] (got {})",
-             decay_ms);
+  TSB_ENSURE(decay_ms > 0.0 && decay_ms <= kMaxTimeSurfaceDecayMs, ConfigError,
+             "time surface: decay_ms must be in (0, {}] (got {})", kMaxTimeSurfaceDecayMs, decay_ms);
   const double tau_ns = decay_ms * 1e6;
   // The value 255 exp(-dt/tau) rounds to >= k while dt < tau ln(255 / (k - 0.5)).
   thr_ns_.assign(256, 0);

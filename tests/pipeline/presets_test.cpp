@@ -81,7 +81,7 @@ TEST(Presets, SizeOptionsHaveSafeUpperBounds) {
   for (const auto& [key, max_ok] : cases) {
     const bool is_double = key == "time_surface.decay_ms" || key == "mapping.event_window_ms" ||
                            key == "mapping.virtual_view_step_ms";
-    for (const std::string bad : {is_double ? std::string("1e300") : std::string("2147483647"),
+    for (const std::string& bad : {is_double ? std::string("1e300") : std::string("2147483647"),
                                   is_double ? std::string("1e9") : std::string("100000000")}) {
       try {
         ResolveRunOptions("aa-the-sean", "dsec", {}, {key + "=" + bad});

@@ -43,6 +43,10 @@ class ActiveEventSurface {
 enum class TimeSurfaceMode { kEsvo, kEsvo2 };
 const EnumNames<TimeSurfaceMode>& TimeSurfaceModeNames();  // esvo|esvo2
 
+/// Largest time-surface decay [ms]: the decay lookup table has ~6 tau / min(tau / 1024, 1 us)
+/// entries, 6 M at 1 s.
+inline constexpr double kMaxTimeSurfaceDecayMs = 1000.0;
+
 struct TimeSurfaceOptions {
   static constexpr bool kIsOptions = true;
   TimeSurfaceMode mode = TimeSurfaceMode::kEsvo;  ///< order of operations and tracking map (esvo|esvo2)
@@ -84,7 +88,7 @@ struct TimeSurfaceFrame {
 class TimeSurfaceLut {
  public:
   TimeSurfaceLut() = default;
-  explicit TimeSurfaceLut(double decay_ms);
+  explicit TimeSurfaceLut(double decay_ms);  // decay_ms in (0, kMaxTimeSurfaceDecayMs]
   uint8_t operator()(int64_t dt_ns) const {
     if (dt_ns < 0) return 0;
     const uint64_t b = static_cast<uint64_t>(dt_ns) / static_cast<uint64_t>(bin_ns_);

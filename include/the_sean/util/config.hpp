@@ -256,3 +256,7 @@ std::string ValueText(const T& v) {
 #define TSB_CHECK_LE(path, field, bound) TSB_CHECK_OPTION((field) <= (bound), path, field, "<= " #bound)
 #define TSB_CHECK_RANGE(path, field, lo, hi) \
   TSB_CHECK_OPTION((field) >= (lo) && (field) <= (hi), path, field, "in [" #lo ", " #hi "]")
+/// An odd integer in [lo, hi] (filter kernels, patch sides).
+#define TSB_CHECK_ODD_RANGE(path, field, lo, hi)                                      \
+  TSB_CHECK_OPTION((field) >= (lo) && (field) <= (hi) && (field) % 2 == 1, path, field, \
+                   "odd and in [" #lo ", " #hi "]")
