@@ -159,6 +159,81 @@ __attribute__((target("avx512f"))) void SparseRowSumManyAvx512(double* const* ys
 }
 #endif
 
+// Neuron of each event of a window (the cell lookup of SeanInputLayout::Count, coordinates clamped
+// to the sensor) and whether any event lies outside it; and whether every time of ts[0, n) lies in
+// (lo, hi]. Integer work only: the AVX-512 versions give exactly the scalar results.
+bool NeuronIdsScalar(const uint16_t* xs, const uint16_t* ys, const uint8_t* ps, std::size_t n, const int32_t* cell_of_x,
+                     const int32_t* row_of_y, unsigned w1, unsigned h1, bool split, int32_t* out) {
+  bool outside = false;
+  for (std::size_t e = 0; e < n; ++e) {
+    const unsigned x = xs[e], y = ys[e];
+    outside |= (x > w1) | (y > h1);
+    const int32_t cell = row_of_y[std::min(y, h1)] + cell_of_x[std::min(x, w1)];
+    out[e] = split ? cell * 2 + (ps[e] ? 1 : 0) : cell;
+  }
+  return outside;
+}
+
+bool TimesInScalar(const int64_t* ts, std::size_t n, int64_t lo, int64_t hi) {
+  bool in = true;
+  for (std::size_t e = 0; e < n; ++e) in &= (ts[e] > lo) & (ts[e] <= hi);
+  return in;
+}
+
+#ifdef TSB_SEAN_AVX512
+__attribute__((target("avx512f"))) bool NeuronIdsAvx512(const uint16_t* xs, const uint16_t* ys, const uint8_t* ps,
+                                                        std::size_t n, const int32_t* cell_of_x,
+                                                        const int32_t* row_of_y, unsigned w1, unsigned h1, bool split,
+                                                        int32_t* out) {
+  const __m512i vw1 = _mm512_set1_epi32(static_cast<int>(w1)), vh1 = _mm512_set1_epi32(static_cast<int>(h1));
+  const __m512i one = _mm512_set1_epi32(1);
+  __mmask16 bad = 0;
+  std::size_t e = 0;
+  for (; e + 16 <= n; e += 16) {
+    __m512i x = _mm512_cvtepu16_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(xs + e)));
+    __m512i y = _mm512_cvtepu16_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(ys + e)));
+    bad |= _mm512_cmpgt_epu32_mask(x, vw1) | _mm512_cmpgt_epu32_mask(y, vh1);
+    x = _mm512_min_epu32(x, vw1);
+    y = _mm512_min_epu32(y, vh1);
+    __m512i cell = _mm512_add_epi32(_mm512_i32gather_epi32(y, row_of_y, 4), _mm512_i32gather_epi32(x, cell_of_x, 4));
+    if (split) {
+      const __m512i p = _mm512_cvtepu8_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(ps + e)));
+      const __m512i twice = _mm512_add_epi32(cell, cell);
+      cell = _mm512_mask_add_epi32(twice, _mm512_test_epi32_mask(p, p), twice, one);
+    }
+    _mm512_storeu_si512(out + e, cell);
+  }
+  const bool tail = NeuronIdsScalar(xs + e, ys + e, ps + e, n - e, cell_of_x, row_of_y, w1, h1, split, out + e);
+  return bad != 0 || tail;
+}
+
+__attribute__((target("avx512f"))) bool TimesInAvx512(const int64_t* ts, std::size_t n, int64_t lo, int64_t hi) {
+  const __m512i vlo = _mm512_set1_epi64(lo), vhi = _mm512_set1_epi64(hi);
+  __mmask8 ok = 0xff;
+  std::size_t e = 0;
+  for (; e + 8 <= n; e += 8) {
+    const __m512i t = _mm512_loadu_si512(ts + e);
+    ok &= _mm512_cmpgt_epi64_mask(t, vlo) & _mm512_cmple_epi64_mask(t, vhi);
+  }
+  return ok == 0xff && TimesInScalar(ts + e, n - e, lo, hi);
+}
+#endif
+
+bool NeuronIds(const uint16_t* xs, const uint16_t* ys, const uint8_t* ps, std::size_t n, const int32_t* cell_of_x,
+               const int32_t* row_of_y, unsigned w1, unsigned h1, bool split, int32_t* out) {
+#ifdef TSB_SEAN_AVX512
+  if (CpuHasAvx512f()) return NeuronIdsAvx512(xs, ys, ps, n, cell_of_x, row_of_y, w1, h1, split, out);
+#endif
+  return NeuronIdsScalar(xs, ys, ps, n, cell_of_x, row_of_y, w1, h1, split, out);
+}
+
+bool TimesIn(const int64_t* ts, std::size_t n, int64_t lo, int64_t hi) {
+#ifdef TSB_SEAN_AVX512
+  if (CpuHasAvx512f()) return TimesInAvx512(ts, n, lo, hi);
+#endif
+  return TimesInScalar(ts, n, lo, hi);
+}
+
 void SparseRowSum(double* y, const int32_t* idx, const double* kappa, std::size_t n, const double* x, int m, int ld) {
 #ifdef TSB_SEAN_AVX512
   if (CpuHasAvx512f()) {
@@ -380,12 +455,13 @@ SeanCounts SeanInputLayout::Count(const EventArray& events, std::size_t begin, s
   int32_t* order = order_.data();
   std::size_t n_active = 0;
   const unsigned w1 = static_cast<unsigned>(width - 1), h1 = static_cast<unsigned>(height - 1);
-  bool outside = false;
+  // Neuron of every event first (vectorised, clamped index), then the counting proper.
+  if (nid_.size() < end - begin) nid_.resize(end - begin);
+  int32_t* nid = nid_.data() - begin;  // nid[e] for e in [begin, end)
+  const bool outside =
+      NeuronIds(xs + begin, ys + begin, ps + begin, end - begin, cell_of_x, row_of_y, w1, h1, split, nid + begin);
   auto neuron_of = [&](std::size_t e) -> int32_t {
-    const unsigned x = xs[e], y = ys[e];
-    outside |= (x > w1) | (y > h1);
-    const int32_t cell = row_of_y[std::min(y, h1)] + cell_of_x[std::min(x, w1)];
-    const int32_t n = split ? cell * 2 + (ps[e] ? 1 : 0) : cell;
+    const int32_t n = nid[e];
     if (seen[n] < 0) {
       seen[n] = 0;
       order[n_active++] = n;
@@ -405,22 +481,17 @@ SeanCounts SeanInputLayout::Count(const EventArray& events, std::size_t begin, s
     const int64_t hi = k == steps - 1 ? std::numeric_limits<int64_t>::max() : t0 + static_cast<int64_t>(k + 1) * step_ns;
     std::size_t e = seg[k];
     const std::size_t e_end = seg[k + 1];
-    bool in = true;
+    ordered &= TimesIn(ts + e, e_end - e, lo, hi);
     if (lanes == kCountLanes) {
       for (; e + kCountLanes <= e_end; e += kCountLanes) {
         for (std::size_t l = 0; l < kCountLanes; ++l) {
-          const int64_t t = ts[e + l];
-          in &= (t > lo) & (t <= hi);
           ++dense[(static_cast<std::size_t>(neuron_of(e + l)) * steps + k) * kCountLanes + l];
         }
       }
     }
     for (std::size_t l = 0; e < e_end; ++e, l += lanes == 1 ? 0 : 1) {  // < kCountLanes left
-      const int64_t t = ts[e];
-      in &= (t > lo) & (t <= hi);
       ++dense[(static_cast<std::size_t>(neuron_of(e)) * steps + k) * lanes + l];
     }
-    ordered &= in;
   }
   if (!outside && !ordered) {
     clear();

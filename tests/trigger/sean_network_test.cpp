@@ -219,39 +219,82 @@ TEST(SeanCount, StepBoundariesAndPooling) {
 }
 
 /// Count's incremental step tracking equals k = ceil((t - t0) / step) - 1 clamped to [0, T-1],
-/// for time-ordered events (the fast path) and for shuffled ones (the fallback).
+/// for time-ordered events (the fast path) and for shuffled ones (the fallback), with and without
+/// polarity channels; 1003 events, so that the 16-event blocks of the vectorised neuron lookup and
+/// its scalar tail both run.
 TEST(SeanCount, IncrementalStepsEqualTheFormula) {
+  for (const bool split : {false, true}) {
+    SeanNetworkOptions o;
+    o.cell_px = 3;
+    o.split_polarity = split;
+    SeanInputLayout layout(o, 11, 7);
+    const int64_t t_end = 70'000'000, step = 1'000'000, steps = 10;
+    const int64_t t0 = t_end - steps * step;
+    Rng rng(7);
+    for (int order = 0; order < 2; ++order) {
+      EventArray ev;
+      std::vector<int64_t> ts;
+      for (int k = 0; k < 1003; ++k) {
+        // boundaries, before the window and after its end included
+        int64_t t = t0 - 2 * step + static_cast<int64_t>(rng.UniformInt(static_cast<uint64_t>(13 * step)));
+        if (k % 7 == 0) t = t0 + static_cast<int64_t>(rng.UniformInt(11)) * step;
+        ts.push_back(t);
+      }
+      if (order == 0) std::sort(ts.begin(), ts.end());
+      std::vector<double> want(static_cast<std::size_t>(layout.num_neurons() * steps), 0.0);
+      for (int64_t t : ts) {
+        const int x = static_cast<int>(rng.UniformInt(11)), y = static_cast<int>(rng.UniformInt(7));
+        const int p = static_cast<int>(rng.UniformInt(2));
+        ev.push_back(static_cast<uint16_t>(x), static_cast<uint16_t>(y), t, static_cast<uint8_t>(p));
+        const int64_t d = t - t0;
+        int64_t k = d <= 0 ? 0 : (d + step - 1) / step - 1;
+        k = std::min<int64_t>(k, steps - 1);
+        want[static_cast<std::size_t>(layout.NeuronOf(x, y, p) * steps + k)] += 1.0;
+      }
+      const SeanCounts c = layout.Count(ev, 0, ev.size(), t_end, static_cast<int>(steps));
+      std::vector<double> got(want.size(), 0.0);
+      for (std::size_t a = 0; a < c.active(); ++a) {
+        for (int32_t e = c.offset[a]; e < c.offset[a + 1]; ++e) got[c.neuron[a] * steps + c.step[e]] += c.count[e];
+      }
+      EXPECT_EQ(got, want) << (order == 0 ? "ordered" : "shuffled") << (split ? ", split" : "");
+      // neurons in order of their first event
+      std::vector<int32_t> first;
+      std::vector<bool> seen(static_cast<std::size_t>(layout.num_neurons()), false);
+      for (std::size_t e = 0; e < ev.size(); ++e) {
+        const int32_t n = layout.NeuronOf(ev.x[e], ev.y[e], ev.p[e]);
+        if (!seen[static_cast<std::size_t>(n)]) first.push_back(n);
+        seen[static_cast<std::size_t>(n)] = true;
+      }
+      EXPECT_EQ(c.neuron, first);
+    }
+  }
+}
+
+/// An event outside the sensor is found wherever it sits: inside a 16-event block of the
+/// vectorised lookup or in its tail, by x or by y.
+TEST(SeanCount, OutsideEventsAreFoundAnywhereInTheWindow) {
   SeanNetworkOptions o;
-  o.cell_px = 3;
-  SeanInputLayout layout(o, 11, 7);
-  const int64_t t_end = 70'000'000, step = 1'000'000, steps = 10;
-  const int64_t t0 = t_end - steps * step;
-  Rng rng(7);
-  for (int order = 0; order < 2; ++order) {
-    EventArray ev;
-    std::vector<int64_t> ts;
-    for (int k = 0; k < 400; ++k) {
-      // boundaries, before the window and after its end included
-      int64_t t = t0 - 2 * step + static_cast<int64_t>(rng.UniformInt(static_cast<uint64_t>(13 * step)));
-      if (k % 7 == 0) t = t0 + static_cast<int64_t>(rng.UniformInt(11)) * step;
-      ts.push_back(t);
+  o.cell_px = 4;
+  SeanInputLayout layout(o, 10, 6);
+  const int64_t t_end = 10'000'000;
+  for (const std::size_t bad_at : {std::size_t{0}, std::size_t{5}, std::size_t{16}, std::size_t{37}, std::size_t{39}}) {
+    for (const bool by_x : {true, false}) {
+      EventArray ev;
+      for (std::size_t e = 0; e < 40; ++e) {
+        const bool bad = e == bad_at;
+        ev.push_back(static_cast<uint16_t>(bad && by_x ? 10 : e % 10), static_cast<uint16_t>(bad && !by_x ? 6 : e % 6),
+                     t_end - 1000 + static_cast<int64_t>(e), 0);
+      }
+      EXPECT_THROW(layout.Count(ev, 0, ev.size(), t_end, 10), DataError) << bad_at << (by_x ? " x" : " y");
+      // the same window without that event counts all of the others
+      if (bad_at + 1 < ev.size()) {
+        const SeanCounts c = layout.Count(ev, bad_at + 1, ev.size(), t_end, 10);
+        EXPECT_EQ(c.n_events, static_cast<int64_t>(ev.size() - bad_at - 1));
+        double sum = 0.0;
+        for (float x : c.count) sum += x;
+        EXPECT_EQ(sum, static_cast<double>(ev.size() - bad_at - 1));
+      }
     }
-    if (order == 0) std::sort(ts.begin(), ts.end());
-    std::vector<double> want(static_cast<std::size_t>(layout.num_neurons() * steps), 0.0);
-    for (int64_t t : ts) {
-      const int x = static_cast<int>(rng.UniformInt(11)), y = static_cast<int>(rng.UniformInt(7));
-      ev.push_back(static_cast<uint16_t>(x), static_cast<uint16_t>(y), t, 0);
-      const int64_t d = t - t0;
-      int64_t k = d <= 0 ? 0 : (d + step - 1) / step - 1;
-      k = std::min<int64_t>(k, steps - 1);
-      want[static_cast<std::size_t>(layout.NeuronOf(x, y, 0) * steps + k)] += 1.0;
-    }
-    const SeanCounts c = layout.Count(ev, 0, ev.size(), t_end, static_cast<int>(steps));
-    std::vector<double> got(want.size(), 0.0);
-    for (std::size_t a = 0; a < c.active(); ++a) {
-      for (int32_t e = c.offset[a]; e < c.offset[a + 1]; ++e) got[c.neuron[a] * steps + c.step[e]] += c.count[e];
-    }
-    EXPECT_EQ(got, want) << (order == 0 ? "ordered" : "shuffled");
   }
 }
 

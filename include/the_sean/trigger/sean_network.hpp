@@ -159,6 +159,7 @@ class SeanInputLayout {
   mutable std::vector<int32_t> dense_;  // counts per neuron, step (and lane), zero between calls
   mutable std::vector<int32_t> order_;  // active neurons in order of first event
   mutable std::vector<std::size_t> seg_;  // first event of each step (+ end)
+  mutable std::vector<int32_t> nid_;      // neuron of each event of the window
   static constexpr int kCountLanes = 4;  // independent counters per (neuron, step) in the ordered path
 };
 
