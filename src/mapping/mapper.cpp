@@ -125,6 +125,12 @@ StereoMapper::StereoMapper(const MappingOptions& options, const StereoRig& rig, 
       dp_(MakeDpParams(options)),
       map_(cam_.width, cam_.height) {
   CheckOptions(o_, "mapping");
+  // StereoSGBM (minDisparity 0) matches only columns x >= numDisparities: with num_disparities >=
+  // the width the initialisation finds no point and the run tracks nothing.
+  TSB_ENSURE(o_.sgm.num_disparities < cam_.width, ConfigError,
+             "invalid option mapping.sgm.num_disparities = {}: must be smaller than the rectified image width ({} px); "
+             "StereoSGBM matches only the columns x >= num_disparities",
+             o_.sgm.num_disparities, cam_.width);
   TSB_ENSURE(left_maps_.rect_width == cam_.width && left_maps_.rect_height == cam_.height, DataError,
              "mapping: rectification maps {}x{} do not match the rig's rectified size {}x{}", left_maps_.rect_width,
              left_maps_.rect_height, cam_.width, cam_.height);

@@ -345,6 +345,15 @@ PYEOF2
         { cat "$SCRATCH/ob.log" >&2; fail "$method --set $kv"; }
       [[ -f $SCRATCH/ob/metrics.csv ]] || fail "$method --set $kv: no metrics.csv"
     done
+    # An SGM disparity count as wide as the rectified image leaves SGM no column to match (the
+    # run used to end with 0 tracks and no hint): a config error naming the key and the width.
+    set +e
+    msg=$("$BIN" run "$TWIN" --method esvo --duration 0.2 --quiet --set mapping.sgm.num_disparities=1024 --out "$SCRATCH/ob" 2>&1); rc=$?
+    set -e
+    [[ $rc -eq 2 ]] || fail "num_disparities 1024: exit $rc, expected 2 ($msg)"
+    grep -q "mapping.sgm.num_disparities = 1024: must be smaller than the rectified image width" <<< "$msg" ||
+      fail "num_disparities 1024: unexpected message: $msg"
+    [[ $(wc -l <<< "$msg") -eq 1 ]] || fail "num_disparities 1024: expected one line, got: $msg"
     ;;
   failed_run)
     # A run that fails (here: a truncated event file, found mid-run) leaves the results of an
