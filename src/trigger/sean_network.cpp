@@ -181,10 +181,14 @@ bool TimesInScalar(const int64_t* ts, std::size_t n, int64_t lo, int64_t hi) {
 }
 
 #ifdef TSB_SEAN_AVX512
+// shift >= 0: cell_px = 2^shift, and the cell is (y >> shift) cells_x + (x >> shift), the same value
+// as the tables give, without the two gathers.
 __attribute__((target("avx512f"))) bool NeuronIdsAvx512(const uint16_t* xs, const uint16_t* ys, const uint8_t* ps,
                                                         std::size_t n, const int32_t* cell_of_x,
                                                         const int32_t* row_of_y, unsigned w1, unsigned h1, bool split,
-                                                        int32_t* out) {
+                                                        int shift, int cells_x, int32_t* out) {
+  const __m512i vcx = _mm512_set1_epi32(cells_x);
+  const __m128i vsh = _mm_cvtsi32_si128(shift < 0 ? 0 : shift);
   const __m512i vw1 = _mm512_set1_epi32(static_cast<int>(w1)), vh1 = _mm512_set1_epi32(static_cast<int>(h1));
   const __m512i one = _mm512_set1_epi32(1);
   __mmask16 bad = 0;
@@ -195,7 +199,9 @@ __attribute__((target("avx512f"))) bool NeuronIdsAvx512(const uint16_t* xs, cons
     bad |= _mm512_cmpgt_epu32_mask(x, vw1) | _mm512_cmpgt_epu32_mask(y, vh1);
     x = _mm512_min_epu32(x, vw1);
     y = _mm512_min_epu32(y, vh1);
-    __m512i cell = _mm512_add_epi32(_mm512_i32gather_epi32(y, row_of_y, 4), _mm512_i32gather_epi32(x, cell_of_x, 4));
+    __m512i cell =
+        shift >= 0 ? _mm512_add_epi32(_mm512_mullo_epi32(_mm512_srl_epi32(y, vsh), vcx), _mm512_srl_epi32(x, vsh))
+                   : _mm512_add_epi32(_mm512_i32gather_epi32(y, row_of_y, 4), _mm512_i32gather_epi32(x, cell_of_x, 4));
     if (split) {
       const __m512i p = _mm512_cvtepu8_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(ps + e)));
       const __m512i twice = _mm512_add_epi32(cell, cell);
@@ -220,9 +226,12 @@ __attribute__((target("avx512f"))) bool TimesInAvx512(const int64_t* ts, std::si
 #endif
 
 bool NeuronIds(const uint16_t* xs, const uint16_t* ys, const uint8_t* ps, std::size_t n, const int32_t* cell_of_x,
-               const int32_t* row_of_y, unsigned w1, unsigned h1, bool split, int32_t* out) {
+               const int32_t* row_of_y, unsigned w1, unsigned h1, bool split, int shift, int cells_x, int32_t* out) {
 #ifdef TSB_SEAN_AVX512
-  if (CpuHasAvx512f()) return NeuronIdsAvx512(xs, ys, ps, n, cell_of_x, row_of_y, w1, h1, split, out);
+  if (CpuHasAvx512f()) return NeuronIdsAvx512(xs, ys, ps, n, cell_of_x, row_of_y, w1, h1, split, shift, cells_x, out);
+#else
+  (void)shift;
+  (void)cells_x;
 #endif
   return NeuronIdsScalar(xs, ys, ps, n, cell_of_x, row_of_y, w1, h1, split, out);
 }
@@ -329,6 +338,10 @@ SeanInputLayout::SeanInputLayout(const SeanNetworkOptions& options, int width, i
   TSB_ENSURE(options.cell_px >= 0, ConfigError, "invalid option sean.network.cell_px = {}: must be >= 0",
              options.cell_px);
   cell_px_ = SeanCellPx(options, width, height);
+  cell_shift_ = -1;
+  for (int k = 0; k < 16; ++k) {
+    if (cell_px_ == (1 << k)) cell_shift_ = k;
+  }
   cells_x_ = (width + cell_px_ - 1) / cell_px_;
   cells_y_ = (height + cell_px_ - 1) / cell_px_;
   channels_ = options.split_polarity ? 2 : 1;
@@ -459,7 +472,8 @@ SeanCounts SeanInputLayout::Count(const EventArray& events, std::size_t begin, s
   if (nid_.size() < end - begin) nid_.resize(end - begin);
   int32_t* nid = nid_.data() - begin;  // nid[e] for e in [begin, end)
   const bool outside =
-      NeuronIds(xs + begin, ys + begin, ps + begin, end - begin, cell_of_x, row_of_y, w1, h1, split, nid + begin);
+      NeuronIds(xs + begin, ys + begin, ps + begin, end - begin, cell_of_x, row_of_y, w1, h1, split, cell_shift_,
+                cells_x_, nid + begin);
   auto neuron_of = [&](std::size_t e) -> int32_t {
     const int32_t n = nid[e];
     if (seen[n] < 0) {

@@ -221,11 +221,11 @@ TEST(SeanCount, StepBoundariesAndPooling) {
 /// Count's incremental step tracking equals k = ceil((t - t0) / step) - 1 clamped to [0, T-1],
 /// for time-ordered events (the fast path) and for shuffled ones (the fallback), with and without
 /// polarity channels; 1003 events, so that the 16-event blocks of the vectorised neuron lookup and
-/// its scalar tail both run.
+/// its scalar tail both run; cells of 3 px (table lookups) and 4 px (shifts).
 TEST(SeanCount, IncrementalStepsEqualTheFormula) {
-  for (const bool split : {false, true}) {
+  for (const int cell : {3, 4}) for (const bool split : {false, true}) {
     SeanNetworkOptions o;
-    o.cell_px = 3;
+    o.cell_px = cell;
     o.split_polarity = split;
     SeanInputLayout layout(o, 11, 7);
     const int64_t t_end = 70'000'000, step = 1'000'000, steps = 10;
@@ -256,7 +256,7 @@ TEST(SeanCount, IncrementalStepsEqualTheFormula) {
       for (std::size_t a = 0; a < c.active(); ++a) {
         for (int32_t e = c.offset[a]; e < c.offset[a + 1]; ++e) got[c.neuron[a] * steps + c.step[e]] += c.count[e];
       }
-      EXPECT_EQ(got, want) << (order == 0 ? "ordered" : "shuffled") << (split ? ", split" : "");
+      EXPECT_EQ(got, want) << (order == 0 ? "ordered" : "shuffled") << (split ? ", split" : "") << ", cell " << cell;
       // neurons in order of their first event
       std::vector<int32_t> first;
       std::vector<bool> seen(static_cast<std::size_t>(layout.num_neurons()), false);

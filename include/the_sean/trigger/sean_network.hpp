@@ -153,6 +153,7 @@ class SeanInputLayout {
 
  private:
   int width_, height_, cell_px_, cells_x_, cells_y_, channels_;
+  int cell_shift_ = -1;  // log2(cell_px) for a power of two, else -1
   int64_t step_ns_;
   std::vector<int32_t> cell_of_x_, row_of_y_;  // x / cell_px, (y / cell_px) cells_x
   mutable std::vector<int32_t> slot_;   // >= 0: neuron seen in this window
