@@ -13,7 +13,8 @@ TOP = {"read_events", "event_update", "trigger_decide", "ts_render", "aa_render"
 root = sys.argv[1]
 here = os.path.dirname(os.path.abspath(__file__))
 rows = []
-for sub, binary in (("base_ts", "6519377"), ("ts", "d7b8d95"), ("base_aa", "6519377"), ("aa", "d7b8d95")):
+for sub, binary in (("base_ts", "6519377"), ("ts", "d7b8d95"), ("shift_ts", "88f9c70"),
+                    ("base_aa", "6519377"), ("aa", "d7b8d95"), ("shift_aa", "88f9c70")):
     runs = os.path.join(root, sub, "runs.csv")
     for r in csv.DictReader(open(runs)):
         if r["status"] != "ok":
