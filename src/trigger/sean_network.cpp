@@ -190,20 +190,24 @@ __attribute__((target("avx512f"))) bool NeuronIdsAvx512(const uint16_t* xs, cons
   const __m512i vcx = _mm512_set1_epi32(cells_x);
   const __m128i vsh = _mm_cvtsi32_si128(shift < 0 ? 0 : shift);
   const __m512i vw1 = _mm512_set1_epi32(static_cast<int>(w1)), vh1 = _mm512_set1_epi32(static_cast<int>(h1));
-  const __m512i one = _mm512_set1_epi32(1);
+  const __m512i one = _mm512_set1_epi32(1), zero = _mm512_setzero_si512();
+  const __mmask16 all = 0xffff;  // zero-masked forms: GCC 12's unmasked ones warn (-Wmaybe-uninitialized, PR 105593)
   __mmask16 bad = 0;
   std::size_t e = 0;
   for (; e + 16 <= n; e += 16) {
-    __m512i x = _mm512_cvtepu16_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(xs + e)));
-    __m512i y = _mm512_cvtepu16_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(ys + e)));
+    __m512i x = _mm512_maskz_cvtepu16_epi32(all, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(xs + e)));
+    __m512i y = _mm512_maskz_cvtepu16_epi32(all, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(ys + e)));
     bad |= _mm512_cmpgt_epu32_mask(x, vw1) | _mm512_cmpgt_epu32_mask(y, vh1);
-    x = _mm512_min_epu32(x, vw1);
-    y = _mm512_min_epu32(y, vh1);
+    x = _mm512_maskz_min_epu32(all, x, vw1);
+    y = _mm512_maskz_min_epu32(all, y, vh1);
     __m512i cell =
-        shift >= 0 ? _mm512_add_epi32(_mm512_mullo_epi32(_mm512_srl_epi32(y, vsh), vcx), _mm512_srl_epi32(x, vsh))
-                   : _mm512_add_epi32(_mm512_i32gather_epi32(y, row_of_y, 4), _mm512_i32gather_epi32(x, cell_of_x, 4));
+        shift >= 0
+            ? _mm512_add_epi32(_mm512_mullo_epi32(_mm512_maskz_srl_epi32(all, y, vsh), vcx),
+                               _mm512_maskz_srl_epi32(all, x, vsh))
+            : _mm512_add_epi32(_mm512_mask_i32gather_epi32(zero, all, y, row_of_y, 4),
+                               _mm512_mask_i32gather_epi32(zero, all, x, cell_of_x, 4));
     if (split) {
-      const __m512i p = _mm512_cvtepu8_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(ps + e)));
+      const __m512i p = _mm512_maskz_cvtepu8_epi32(all, _mm_loadu_si128(reinterpret_cast<const __m128i*>(ps + e)));
       const __m512i twice = _mm512_add_epi32(cell, cell);
       cell = _mm512_mask_add_epi32(twice, _mm512_test_epi32_mask(p, p), twice, one);
     }
@@ -338,10 +342,7 @@ SeanInputLayout::SeanInputLayout(const SeanNetworkOptions& options, int width, i
   TSB_ENSURE(options.cell_px >= 0, ConfigError, "invalid option sean.network.cell_px = {}: must be >= 0",
              options.cell_px);
   cell_px_ = SeanCellPx(options, width, height);
-  cell_shift_ = -1;
-  for (int k = 0; k < 16; ++k) {
-    if (cell_px_ == (1 << k)) cell_shift_ = k;
-  }
+  cell_shift_ = (cell_px_ & (cell_px_ - 1)) == 0 ? __builtin_ctz(static_cast<unsigned>(cell_px_)) : -1;
   cells_x_ = (width + cell_px_ - 1) / cell_px_;
   cells_y_ = (height + cell_px_ - 1) / cell_px_;
   channels_ = options.split_polarity ? 2 : 1;
@@ -455,10 +456,12 @@ SeanCounts SeanInputLayout::Count(const EventArray& events, std::size_t begin, s
 
   // Pass 1: active neurons in order of first event (slot_ marks them), integer counts per neuron
   // and step in a dense [neurons x T x lanes] table: consecutive events go to different lanes, so
-  // increments of one counter by neighbouring events (usually the same cell) do not wait for each
-  // other; pass 2 sums the lanes. Integer counts: exact below 2^24 per step. Sensor bounds and the
-  // step intervals are checked branch-free on the way (the index is clamped meanwhile) and acted on
-  // after the pass: out-of-sensor events throw, an unordered window is recounted by the formula.
+  // increments of one counter by neighbouring events in the same cell (on the DSEC twins ~1 % of
+  // consecutive events at 32 px cells; a sensor's readout bursts may give more) do not wait for each
+  // other; pass 2 sums the lanes. Integer counts: exact below 2^24 per step. The neurons come from
+  // NeuronIds (coordinates clamped, an outside-sensor flag) and each step's times from TimesIn, both
+  // before the counting; acted on after the pass: out-of-sensor events throw, an unordered window is
+  // recounted by the formula.
   const std::size_t cells = static_cast<std::size_t>(num_neurons()) * static_cast<std::size_t>(steps);
   const std::size_t lanes = cells <= (std::size_t{1} << 16) ? kCountLanes : 1;
   if (dense_.size() < cells * lanes) dense_.resize(cells * lanes, 0);  // all zero between calls
