@@ -173,6 +173,20 @@ TEST(Twin, RejectsAliasingTexturesAndBadSpans) {
   expect_config_error([](TwinOptions* t) { t->scene.room_half_width_m = 1e12; }, "scene.room_half_width_m");
   // A scene without objects is a configuration error naming the option, not a data error.
   expect_config_error([](TwinOptions* t) { t->scene.num_objects = 0; }, "scene.num_objects = 0");
+  // An option the preset's scene kind does not read is an error naming it, not silently ignored.
+  expect_config_error([](TwinOptions* t) { t->scene.camera_height_m = 2.0; },
+                      "scene.camera_height_m = 2 is not used by scene kind rpg_box");
+  try {
+    SimulateTwin("dsec_zurich_city_04b", dir.path(), "scene: {num_objects: 12}");
+    ADD_FAILURE() << "accepted scene.num_objects for the street kind";
+  } catch (const ConfigError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("scene.num_objects = 12 is not used by scene kind dsec_street"), std::string::npos) << m;
+    EXPECT_NE(m.find("near_m|camera_height_m"), std::string::npos) << m;
+  }
+  EXPECT_THROW(SimulateTwin("mvsec_indoor_flying1", dir.path(), "scene: {target_distance_m: 2.0}"), ConfigError);
+  // Options the kind reads are accepted whatever the kind (checked before anything is rendered).
+  for (const TwinPreset& p : TwinPresets()) EXPECT_NO_THROW(CheckOptions(PresetOptions(p.name), "")) << p.name;
   o = Short("rpg_box", 0.0, 0.1);
   o.render.max_motion_px = 1e-300;  // did not finish a 0.05 s twin in 60 s
   EXPECT_THROW(SimulateTwin(o, dir.path()), ConfigError);

@@ -52,6 +52,51 @@ void SceneOptions::Check(const std::string& path) const {
 #undef TSB_CHECK_METRES_GE
 }
 
+namespace {
+// (key, value text) of every option, in Visit order.
+struct OptionTexts {
+  std::vector<std::pair<std::string, std::string>> items;
+  template <class T>
+  void operator()(const char* key, const T& value) {
+    items.emplace_back(key, fmt::format("{}", value));
+  }
+};
+}  // namespace
+
+const std::vector<std::string>& SceneKeysOf(SceneKind kind) {
+  static const std::vector<std::string> rpg = {"near_m",           "target_distance_m",  "support_distance_m",
+                                               "room_half_width_m", "back_wall_margin_m", "num_objects"};
+  static const std::vector<std::string> mvsec = {"near_m", "room_margin_m", "room_front_margin_m", "num_objects"};
+  static const std::vector<std::string> dsec = {
+      "near_m",          "camera_height_m", "setback_min_m",  "setback_max_m",        "facade_height_min_m",
+      "facade_height_max_m", "facade_gap_prob", "car_offset_m", "car_prob",           "pole_spacing_m",
+      "segment_max_m",   "segment_max_turn_deg", "extend_ahead_m", "extend_behind_m"};
+  switch (kind) {
+    case SceneKind::kMvsecRoom:
+      return mvsec;
+    case SceneKind::kDsecStreet:
+      return dsec;
+    default:
+      return rpg;
+  }
+}
+
+void CheckSceneOptionsForKind(const SceneOptions& options, SceneKind kind, const std::string& path) {
+  OptionTexts set, def;
+  SceneOptions given = options, d;
+  given.Visit(set);
+  d.Visit(def);
+  const std::vector<std::string>& keys = SceneKeysOf(kind);
+  for (std::size_t i = 0; i < set.items.size(); ++i) {
+    const std::string& key = set.items[i].first;
+    if (set.items[i].second == def.items[i].second || std::find(keys.begin(), keys.end(), key) != keys.end()) continue;
+    std::string list;
+    for (const std::string& k : keys) list += (list.empty() ? "" : "|") + k;
+    throw ConfigError(fmt::format("option {} = {} is not used by scene kind {} (it reads {}); remove it",
+                                  JoinKey(path, key), set.items[i].second, EnumToString(kind, SceneKindNames()), list));
+  }
+}
+
 double ScenePlane::Distance(const Vec3& p) const {
   const Vec3 q = p - origin;
   const double a = q.dot(axis_u), b = q.dot(axis_v), c = q.dot(normal());

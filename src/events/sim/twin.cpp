@@ -108,7 +108,7 @@ void TwinOutputOptions::Check(const std::string& path) const {
 }
 
 void TwinOptions::Check(const std::string& path) const {
-  FindTwinPreset(preset);
+  CheckSceneOptionsForKind(scene, FindTwinPreset(preset).scene, JoinKey(path, "scene"));
   TSB_CHECK_GE(path, start_s, 0.0);
   TSB_CHECK_OPTION(duration_s < 0.0 || duration_s > 0.0, path, duration_s, "> 0 (or < 0 for the whole window)");
   TSB_CHECK_RANGE(path, threads, 1, 256);

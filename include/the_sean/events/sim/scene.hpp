@@ -111,6 +111,15 @@ struct SceneOptions {
   void Check(const std::string& path) const;
 };
 
+/// The SceneOptions keys that the builder of `kind` reads: near_m and the kind's own group (RPG:
+/// target/support distances, room half width, back wall margin, num_objects; MVSEC room: the room
+/// margins and num_objects; DSEC street: camera height, setbacks, facades, cars, poles, segments,
+/// extensions).
+const std::vector<std::string>& SceneKeysOf(SceneKind kind);
+/// Throws ConfigError naming the first option that `kind` does not read but that differs from its
+/// default (it would be ignored silently), with the keys the kind does read.
+void CheckSceneOptionsForKind(const SceneOptions& options, SceneKind kind, const std::string& path);
+
 /// Adds the faces of a box standing on its base: centre of the base `base`, local axes ex (length),
 /// ey (depth) horizontal and `up`, sizes (lx, ly, lz). `bottom` adds the base face, `top` the lid.
 void AddBox(Scene* scene, const Vec3& base, const Vec3& ex, const Vec3& up, double lx, double ly, double lz,
