@@ -5,9 +5,11 @@ For `run`: every numeric leaf of the resolved configuration of each --method (fr
 `run --print-config`) is set with `--set key=value` to each of: the largest and smallest int, 0, 1
 (integer keys) or 1e300, -1e300, 0, 1e-300, 1e12 (number keys), and a short run on TWIN is made.
 For `simulate` (--simulate): every numeric leaf of the demo preset's options gets the same values
-through `--config`. A case is clean when the command exits 0 (ran) or 2 (a config error naming the
-key); anything else (a crash, exit 1 or 3, or no exit within --timeout seconds) is listed.
-Exit status 1 when any case is not clean.
+through `--config`; the `scene.*` keys also on an MVSEC room and a DSEC street preset (0.02 s), since
+each scene kind reads its own keys and rejects the others ("is not used by scene kind"). A case is
+clean when the command exits 0 (ran) or 2 (a config error naming the key); anything else (a crash,
+exit 1 or 3, or no exit within --timeout seconds) is listed, and so is a scene key that no preset's
+kind read. Exit status 1 when any case is not clean.
 
 Usage:
   /usr/bin/python3 scripts/fuzz_options.py TWIN [--methods ts-the-sean aa-the-sean] [--jobs 2]
@@ -33,6 +35,9 @@ REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
 INT_VALUES = ["2147483647", "-2147483648", "0", "1"]
 NUMBER_VALUES = ["1e300", "-1e300", "0", "1e-300", "1e12"]
 SIM_SKIP = {"preset", "data_dir", "start_s", "duration_s", "threads"}
+# One preset per scene kind (RPG tabletop, MVSEC room, DSEC street) for the scene.* keys.
+SCENE_PRESETS = ["demo", "mvsec_indoor_flying1", "dsec_zurich_city_04b"]
+UNUSED = "is not used by scene kind"
 
 
 def numeric_leaves(node, prefix=""):
@@ -99,14 +104,16 @@ def main():
         for key, value in numeric_leaves(options):
             if key in SIM_SKIP:
                 continue
-            for v in values_for(value):
-                n = len(cases)
-                cfg = os.path.join(scratch, "c%d.yaml" % n)
-                with open(cfg, "w") as fh:
-                    fh.write("preset: demo\n" + nested(key, v))
-                cases.append(("simulate %s=%s" % (key, v),
-                              [args.binary, "simulate", "--preset", "demo", "--duration", str(args.duration),
-                               "--threads", "1", "--config", cfg, "--out", os.path.join(scratch, "o%d" % n)]))
+            for preset in SCENE_PRESETS if key.startswith("scene.") else SCENE_PRESETS[:1]:
+                duration = str(args.duration) if preset == "demo" else "0.02"
+                for v in values_for(value):
+                    n = len(cases)
+                    cfg = os.path.join(scratch, "c%d.yaml" % n)
+                    with open(cfg, "w") as fh:
+                        fh.write("preset: %s\n" % preset + nested(key, v))
+                    cases.append(("simulate %s=%s%s" % (key, v, "" if preset == "demo" else " (" + preset + ")"),
+                                  [args.binary, "simulate", "--preset", preset, "--duration", duration,
+                                   "--threads", "1", "--config", cfg, "--out", os.path.join(scratch, "o%d" % n)]))
     else:
         for method in args.methods:
             out = subprocess.run([args.binary, "run", args.twin, "--method", method, "--print-config"],
@@ -125,6 +132,7 @@ def main():
     if 0 < args.sample < len(cases):
         cases = random.Random(args.seed).sample(cases, args.sample)
     bad = []
+    read = {}  # scene key -> whether some preset's kind read it
     try:
         with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
             futures = {pool.submit(run_case, argv, args.timeout): label for label, argv in cases}
@@ -132,14 +140,21 @@ def main():
                 rc, line = f.result()
                 if rc not in (0, 2):
                     bad.append((futures[f], rc, line))
+                key = futures[f].split()[1].split("=")[0]
+                if key.startswith("scene."):
+                    read[key] = read.get(key, False) or not (rc == 2 and UNUSED in line)
                 if k % 50 == 0 or k == len(cases):
                     print("%d / %d cases, %d not clean" % (k, len(cases), len(bad)), file=sys.stderr)
     finally:
         shutil.rmtree(scratch, ignore_errors=True)
     for label, rc, line in sorted(bad):
         print("%s: %s  %s" % (label, "timeout" if rc is None else "exit %d" % rc, line))
-    print("%d cases, %d clean (exit 0 or 2), %d not" % (len(cases), len(cases) - len(bad), len(bad)))
-    return 1 if bad else 0
+    unread = sorted(k for k, r in read.items() if not r)
+    for key in unread:
+        print("%s: read by no scene kind of %s" % (key, ", ".join(SCENE_PRESETS)))
+    print("%d cases, %d clean (exit 0 or 2), %d not%s" % (len(cases), len(cases) - len(bad), len(bad),
+                                                        ", %d scene keys read by no kind" % len(unread) if read else ""))
+    return 1 if bad or unread else 0
 
 
 if __name__ == "__main__":
