@@ -136,6 +136,32 @@ TEST(Twin, OutputDoesNotDependOnTheThreadCount) {
   }
 }
 
+// The 8-lane (AVX2) and 4-lane (SSE2) render kernels perform the same IEEE operations per pixel:
+// identical events on a tabletop and a street twin (the street has many planes per tile).
+TEST(Twin, OutputDoesNotDependOnTheRenderKernelWidth) {
+  if (!__builtin_cpu_supports("avx2")) GTEST_SKIP() << "no AVX2 on this CPU: only the 4-lane kernel runs";
+  for (const char* preset : {"rpg_desk", "dsec_zurich_city_04b"}) {
+    testing::TempDir a("lanes4"), b("lanes8");
+    TwinOptions o = Short(preset, 1.0, 0.1);
+    o.render.lanes = 4;
+    SimulateTwin(o, a.path());
+    o.render.lanes = 8;
+    SimulateTwin(o, b.path());
+    const StereoEvents ea = ReadAll(a.path()), eb = ReadAll(b.path());
+    for (const auto& [x, y] : {std::make_pair(&ea.left, &eb.left), std::make_pair(&ea.right, &eb.right)}) {
+      EXPECT_GT(x->size(), 10000u) << preset;
+      EXPECT_EQ(x->t_ns, y->t_ns) << preset;
+      EXPECT_EQ(x->x, y->x) << preset;
+      EXPECT_EQ(x->y, y->y) << preset;
+      EXPECT_EQ(x->p, y->p) << preset;
+    }
+  }
+  TwinOptions bad = Short("rpg_desk", 1.0, 0.1);
+  bad.render.lanes = 16;
+  testing::TempDir c("lanes16");
+  EXPECT_THROW(SimulateTwin(bad, c.path()), ConfigError);
+}
+
 TEST(Twin, ASubSpanSeesTheSameSceneAsTheWholeWindow) {
   const TwinGroundTruth* none = nullptr;
   (void)none;

@@ -1,3 +1,6 @@
+// The eight-lane render kernel passes 32-byte vectors only between always-inline functions inside
+// the target("avx2") function RenderTileAvx2, so no call crosses the ABI that -Wpsabi warns about.
+#pragma GCC diagnostic ignored "-Wpsabi"
 #include "the_sean/events/sim/event_simulator.hpp"
 
 #include <algorithm>
@@ -55,6 +58,9 @@ void RenderOptions::Check(const std::string& path) const {
   TSB_CHECK_RANGE(path, tile_px, 4, 256);
   TSB_CHECK_RANGE(path, schedule_margin, 0.1, 1.0);
   TSB_CHECK_RANGE(path, step_fraction, 0.1, 1.0);
+  TSB_CHECK_OPTION(lanes == 0 || lanes == 4 || lanes == 8, path, lanes, "0 (by CPU), 4 or 8");
+  TSB_CHECK_OPTION(lanes != 8 || __builtin_cpu_supports("avx2"), path, lanes,
+                   "0 or 4 on this CPU (8 needs AVX2)");
 }
 
 namespace {
@@ -77,15 +83,16 @@ inline float FastLog2(float x) {
   return e + f * (1.3465552f - 0.3465552f * f);
 }
 
-// FastLog2 of four values (same operations per lane).
-inline v4f FastLog2v(v4f x) {
-  v4i b;
+// FastLog2 of N values (same operations per lane).
+template <class F, class I>
+__attribute__((always_inline)) inline F FastLog2v(F x) {
+  I b;
   std::memcpy(&b, &x, sizeof(b));
-  const v4f e = __builtin_convertvector((b >> 23) - 127, v4f);
-  v4i mb = (b & 0x7fffff) | 0x3f800000;
-  v4f m;
+  const F e = __builtin_convertvector((b >> 23) - 127, F);
+  I mb = (b & 0x7fffff) | 0x3f800000;
+  F m;
   std::memcpy(&m, &mb, sizeof(m));
-  const v4f f = m - 1.0f;
+  const F f = m - 1.0f;
   return e + f * (1.3465552f - 0.3465552f * f);
 }
 
@@ -216,7 +223,13 @@ struct EventSimulator::Impl {
   void MakeRenderPlanes(Cam* c) const;
   /// Flow bounds of every tile of camera c for its current twist (into fnext or fnow); returns the max.
   float Flows(Cam& c, bool next_slot) const;
+  /// Renders tile t of camera ci at t_new (emit: threshold crossings against the previous render),
+  /// N = render_lanes pixels per vector group; every N gives the same values.
   void RenderTile(int ci, int t, int64_t t_new, bool emit);
+  template <int N>
+  __attribute__((always_inline)) inline void RenderTileLanes(int ci, int t, int64_t t_new, bool emit);
+  void RenderTileAvx2(int ci, int t, int64_t t_new, bool emit);
+  int render_lanes = 4;  ///< 4 (SSE2) or 8 (AVX2 without FMA), from RenderOptions::lanes and the CPU
   /// Prefetches (into L2) the per-pixel state of a tile that is about to be rendered.
   void PrefetchTile(int ci, int t) const;
   void Noise(int ci, int64_t epoch, std::vector<uint64_t>* out) const;
@@ -238,6 +251,7 @@ EventSimulator::EventSimulator(Scene scene, const std::vector<Texture>* textures
   m.spline = std::move(spline);
   m.sensor = sensor.Effective();
   m.render = render;
+  m.render_lanes = render.lanes != 0 ? render.lanes : (__builtin_cpu_supports("avx2") ? 8 : 4);
   m.texel_px = texel_px;
   m.z_near = z_near_m;
   m.seed = noise_seed;
@@ -528,6 +542,24 @@ void EventSimulator::Impl::PrefetchTile(int ci, int t) const {
 }
 
 void EventSimulator::Impl::RenderTile(int ci, int t, int64_t t_new, bool emit) {
+  if (render_lanes == 8) {
+    RenderTileAvx2(ci, t, t_new, emit);
+  } else {
+    RenderTileLanes<4>(ci, t, t_new, emit);
+  }
+}
+
+// The eight-lane kernel: the same code compiled for AVX2 (VEX, 256-bit vectors; FMA is not enabled,
+// so no multiply-add is contracted and every lane performs the four-lane build's IEEE operations).
+__attribute__((target("avx2"))) void EventSimulator::Impl::RenderTileAvx2(int ci, int t, int64_t t_new, bool emit) {
+  RenderTileLanes<8>(ci, t, t_new, emit);
+}
+
+template <int N>
+__attribute__((always_inline)) inline void EventSimulator::Impl::RenderTileLanes(int ci, int t, int64_t t_new,
+                                                                                 bool emit) {
+  using F = typename Lanes<N>::F;
+  using I = typename Lanes<N>::I;
   Cam& c = cams[static_cast<std::size_t>(ci)];
   TileState& ts = c.tiles[static_cast<std::size_t>(t)];
   std::vector<uint64_t>& out = tile_out[static_cast<std::size_t>(tile_offset[static_cast<std::size_t>(ci)] + t)];
@@ -564,39 +596,43 @@ void EventSimulator::Impl::RenderTile(int ci, int t, int64_t t_new, bool emit) {
   const int tw = xe - xb;
   thread_local std::vector<float> lbuf;
   lbuf.resize(static_cast<std::size_t>(tw) * (ye - yb));
-  // Pass 1: log intensity of every pixel (nearest hit, texture), four pixels of a row at a time,
+  // Pass 1: log intensity of every pixel (nearest hit, texture), N pixels of a row at a time,
   // in two sweeps over the tile: (a) ray casting, shading constants and mip level per group of
-  // four, prefetching the texels it will read; (b) texture sampling (by then mostly from cache).
+  // N, prefetching the texels it will read; (b) texture sampling (by then mostly from cache).
   // Every lane computes exactly what the scalar ray cast and Texture::Sample compute.
-  const v4f zclip = {kZClip, kZClip, kZClip, kZClip};
-  const v4f big = {1e30f, 1e30f, 1e30f, 1e30f};
-  v4f zmin4 = big, lod_min4 = {min_lod, min_lod, min_lod, min_lod};
-  v4i alias4 = {0, 0, 0, 0};
-  struct Group {
-    v4f bu, bv, lod, pa, pb, lk;
-    const Texture* tex[4];
-    v4i tl;
+  const F zclip = F{} + kZClip;
+  const F big = F{} + 1e30f;
+  I iota;
+  for (int j = 0; j < N; ++j) iota[j] = j;
+  F zmin4 = big, lod_min4 = F{} + min_lod;
+  I alias4 = {};
+  // Explicit alignment: outside AVX2 code GCC aligns a 32-byte vector type to 16 bytes only, so the
+  // vector storage (allocated by default-target code) would not meet the AVX2 kernel's aligned moves.
+  struct alignas(sizeof(F)) Group {
+    F bu, bv, lod, pa, pb, lk;
+    const Texture* tex[N];
+    I tl;
     float* dst;
     int nl;
     bool same, textured, any_tex;
   };
   thread_local std::vector<Group> groups;
-  groups.resize(static_cast<std::size_t>((tw + 3) / 4) * (ye - yb));
+  groups.resize(static_cast<std::size_t>((tw + N - 1) / N) * (ye - yb));
   std::size_t ng = 0;
   for (int y = yb; y < ye; ++y) {
     float* lrow = lbuf.data() + static_cast<std::size_t>(y - yb) * tw - xb;
     const std::size_t row = static_cast<std::size_t>(y - yb) * T - static_cast<std::size_t>(xb);  // + x: local index
-    for (int x = xb; x < xe; x += 4) {
+    for (int x = xb; x < xe; x += N) {
       Group& g = groups[ng++];
-      const int nl = std::min(4, xe - x);
-      v4f rx, ry, fp4, lk;
-      if (nl == 4) {
-        std::memcpy(&rx, rxs + row + x, 16);
-        std::memcpy(&ry, rys + row + x, 16);
-        std::memcpy(&fp4, fps + row + x, 16);
-        std::memcpy(&lk, leak + row + x, 16);
+      const int nl = std::min(N, xe - x);
+      F rx, ry, fp4, lk;
+      if (nl == N) {
+        std::memcpy(&rx, rxs + row + x, sizeof(F));
+        std::memcpy(&ry, rys + row + x, sizeof(F));
+        std::memcpy(&fp4, fps + row + x, sizeof(F));
+        std::memcpy(&lk, leak + row + x, sizeof(F));
       } else {
-        for (int j = 0; j < 4; ++j) {  // lanes past the tile repeat its last pixel
+        for (int j = 0; j < N; ++j) {  // lanes past the tile repeat its last pixel
           const std::size_t i = row + x + std::min(j, nl - 1);
           rx[j] = rxs[i];
           ry[j] = rys[i];
@@ -604,39 +640,43 @@ void EventSimulator::Impl::RenderTile(int ci, int t, int64_t t_new, bool emit) {
           lk[j] = leak[i];
         }
       }
-      v4f bz = big, bu = {0, 0, 0, 0}, bv = bu, bd = bu;
-      v4i sel = {-1, -1, -1, -1};
+      F bz = big, bu = {}, bv = bu, bd = bu;
+      I sel = I{} - 1;
       for (int k = 0; k < ncand; ++k) {
         const RenderPlane& p = rp[cd[k]];
-        // Nearest first: once every lane has a hit nearer than this plane can be, stop.
-        if (p.zmin >= std::max(std::max(bz[0], bz[1]), std::max(bz[2], bz[3]))) break;
-        const v4f den = p.nx * rx + p.ny * ry + p.nz;
-        const v4f z = p.d / den;
-        const v4f u = z * (p.ux * rx + p.uy * ry + p.uz) - p.ou;
-        const v4f v = z * (p.vx * rx + p.vy * ry + p.vz) - p.ov;
-        const v4i ok = (z > zclip) & (z < bz) & (u >= p.ulo) & (u <= p.uhi) & (v >= p.vlo) & (v <= p.vhi);
+        // Nearest first: once every lane has a hit nearer than this plane can be, stop (a plane
+        // tested beyond that point cannot change any lane: z >= zmin >= bz fails z < bz).
+        float bz_max = bz[0];
+        for (int j = 1; j < N; ++j) bz_max = std::max(bz_max, bz[j]);
+        if (p.zmin >= bz_max) break;
+        const F den = p.nx * rx + p.ny * ry + p.nz;
+        const F z = p.d / den;
+        const F u = z * (p.ux * rx + p.uy * ry + p.uz) - p.ou;
+        const F v = z * (p.vx * rx + p.vy * ry + p.vz) - p.ov;
+        const I ok = (z > zclip) & (z < bz) & (u >= p.ulo) & (u <= p.uhi) & (v >= p.vlo) & (v <= p.vhi);
         bz = ok ? z : bz;
         bu = ok ? u : bu;
         bv = ok ? v : bv;
         bd = ok ? den : bd;
-        sel = ok ? v4i{cd[k], cd[k], cd[k], cd[k]} : sel;
+        sel = ok ? I{} + cd[k] : sel;
       }
       // Shading: plane constants per lane.
-      const v4i hit = sel >= 0;
-      v4f pa, pb, kfp;
+      const I hit = sel >= 0;
+      F pa, pb, kfp;
       bool same = true, textured = true, any_tex = false;
-      v4i tl;  // lanes on a textured plane
-      if (sel[0] >= 0 && sel[0] == sel[1] && sel[0] == sel[2] && sel[0] == sel[3]) {  // one plane
+      I tl;  // lanes on a textured plane
+      bool one_plane = sel[0] >= 0;
+      for (int j = 1; j < N; ++j) one_plane = one_plane && sel[j] == sel[0];
+      if (one_plane) {
         const RenderPlane& p = rp[sel[0]];
-        pa = v4f{p.a, p.a, p.a, p.a};
-        pb = v4f{p.b, p.b, p.b, p.b};
-        kfp = v4f{p.kfp, p.kfp, p.kfp, p.kfp};
-        g.tex[0] = g.tex[1] = g.tex[2] = g.tex[3] = p.tex;
+        pa = F{} + p.a;
+        pb = F{} + p.b;
+        kfp = F{} + p.kfp;
+        for (int j = 0; j < N; ++j) g.tex[j] = p.tex;
         textured = any_tex = p.tex != nullptr;
-        const int32_t m = textured ? -1 : 0;
-        tl = v4i{m, m, m, m};
+        tl = I{} + (textured ? -1 : 0);
       } else {
-        for (int j = 0; j < 4; ++j) {
+        for (int j = 0; j < N; ++j) {
           const RenderPlane* p = sel[j] >= 0 ? &rp[sel[j]] : nullptr;
           pa[j] = p != nullptr ? p->a : 0.0f;
           pb[j] = p != nullptr ? p->b : sky;
@@ -648,7 +688,7 @@ void EventSimulator::Impl::RenderTile(int ci, int t, int64_t t_new, bool emit) {
           any_tex = any_tex || g.tex[j] != nullptr;
         }
       }
-      const v4i lane_ok = v4i{0, 1, 2, 3} < nl;
+      const I lane_ok = iota < nl;
       zmin4 = (hit & lane_ok) ? (bz < zmin4 ? bz : zmin4) : zmin4;
       g.pa = pa;
       g.pb = pb;
@@ -660,17 +700,17 @@ void EventSimulator::Impl::RenderTile(int ci, int t, int64_t t_new, bool emit) {
       g.textured = textured;
       g.any_tex = any_tex;
       if (any_tex) {
-        const v4f lod = FastLog2v(kfp * fp4 / (bd * bd));
-        const v4i counted = tl & lane_ok;
+        const F lod = FastLog2v<F, I>(kfp * fp4 / (bd * bd));
+        const I counted = tl & lane_ok;
         lod_min4 = counted ? (lod < lod_min4 ? lod : lod_min4) : lod_min4;
         alias4 -= counted & (lod < alias_lod);
         g.bu = bu;
         g.bv = bv;
         g.lod = lod;
         if (same && textured) {
-          g.tex[0]->Prefetch4(bu, bv, lod);
+          g.tex[0]->template PrefetchN<N>(bu, bv, lod);
         } else {
-          for (int j = 0; j < 4; ++j) {
+          for (int j = 0; j < N; ++j) {
             if (g.tex[j] != nullptr) g.tex[j]->Prefetch(bu[j], bv[j], lod[j]);
           }
         }
@@ -679,26 +719,30 @@ void EventSimulator::Impl::RenderTile(int ci, int t, int64_t t_new, bool emit) {
   }
   for (std::size_t gi = 0; gi < ng; ++gi) {
     const Group& g = groups[gi];
-    v4f L = g.pb;
+    F L = g.pb;
     if (g.any_tex) {
-      v4f sample;
+      F sample;
       if (g.same && g.textured) {
-        sample = g.tex[0]->Sample4(g.bu, g.bv, g.lod);
+        sample = g.tex[0]->template SampleN<N>(g.bu, g.bv, g.lod);
       } else {
-        for (int j = 0; j < 4; ++j) sample[j] = g.tex[j] != nullptr ? g.tex[j]->Sample(g.bu[j], g.bv[j], g.lod[j]) : 0.0f;
+        for (int j = 0; j < N; ++j) sample[j] = g.tex[j] != nullptr ? g.tex[j]->Sample(g.bu[j], g.bv[j], g.lod[j]) : 0.0f;
       }
       L = g.tl ? g.pb + g.pa * sample : g.pb;
     }
-    const v4f out = L + g.lk * leak_t;
-    if (g.nl == 4) {
-      std::memcpy(g.dst, &out, 16);
+    const F out = L + g.lk * leak_t;
+    if (g.nl == N) {
+      std::memcpy(g.dst, &out, sizeof(F));
     } else {
       for (int j = 0; j < g.nl; ++j) g.dst[j] = out[j];
     }
   }
-  float zmin = std::min(std::min(zmin4[0], zmin4[1]), std::min(zmin4[2], zmin4[3]));
-  min_lod = std::min(std::min(lod_min4[0], lod_min4[1]), std::min(lod_min4[2], lod_min4[3]));
-  aliased += alias4[0] + alias4[1] + alias4[2] + alias4[3];
+  float zmin = zmin4[0];
+  min_lod = lod_min4[0];
+  for (int j = 1; j < N; ++j) {
+    zmin = std::min(zmin, zmin4[j]);
+    min_lod = std::min(min_lod, lod_min4[j]);
+  }
+  for (int j = 0; j < N; ++j) aliased += alias4[j];
   const float invz = zmin < 1e29f ? 1.0f / zmin : 0.0f;
   // Pass 2: threshold crossings (ESIM) against the previous render.
   auto crossings = [&](std::size_t i, std::size_t pix, float ln, float lp) {

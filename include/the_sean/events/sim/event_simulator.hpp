@@ -95,6 +95,9 @@ struct RenderOptions {
   double schedule_margin = 1.0;    ///< a tile re-renders once its predicted motion exceeds margin * max_motion_px
   double step_fraction = 0.5;      ///< global step = step_fraction * max_motion_px / (largest tile flow); finer
                                    ///< steps let slower tiles render closer to their own bound
+  /// Pixels per vector group of the render kernel: 0 = 8 on CPUs with AVX2, else 4; 4 or 8 force
+  /// it. Every setting gives byte-identical events (the same IEEE operations per pixel).
+  int lanes = 0;
 
   template <class V>
   void Visit(V& v) {
@@ -105,6 +108,7 @@ struct RenderOptions {
     v("per_tile_schedule", per_tile_schedule);
     v("schedule_margin", schedule_margin);
     v("step_fraction", step_fraction);
+    v("lanes", lanes);
   }
   void Check(const std::string& path) const;
 };

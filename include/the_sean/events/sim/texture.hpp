@@ -36,6 +36,23 @@ class ThreadPool;
 /// a lane computes exactly what the scalar code computes).
 using v4f = float __attribute__((vector_size(16)));
 using v4i = int32_t __attribute__((vector_size(16)));
+/// Eight-lane vectors, used only inside functions compiled with target("avx2") (no FMA: the same
+/// element-wise IEEE operations as the four-lane code).
+using v8f = float __attribute__((vector_size(32)));
+using v8i = int32_t __attribute__((vector_size(32)));
+/// Lane types of the render kernel by lane count.
+template <int N>
+struct Lanes;
+template <>
+struct Lanes<4> {
+  using F = v4f;
+  using I = v4i;
+};
+template <>
+struct Lanes<8> {
+  using F = v8f;
+  using I = v8i;
+};
 
 struct TextureOptions {
   static constexpr bool kIsOptions = true;
@@ -132,20 +149,25 @@ class Texture {
     PrefetchLevel(b, u * b.scale, v * b.scale);
   }
 
-  /// Prefetches the texels that Sample4(u, v, lod) reads (the same levels, for every lane).
-  void Prefetch4(v4f u, v4f v, v4f lod) const {
-    const v4f zero = {0, 0, 0, 0};
-    const v4f lc = lod > zero ? lod : zero;
-    const v4i above = lc >= top_;
-    const v4f lcc = above ? zero : lc;
-    const v4i k = __builtin_convertvector(lcc, v4i);
-    const v4f f = lcc - __builtin_convertvector(k, v4f);
-    const v4i hi = f >= 0.75f;
-    const v4i need = (f > 0.25f) & (f < 0.75f);
-    const v4i kp = hi ? k + 1 : k;
+  /// Prefetches the texels that SampleN(u, v, lod) reads (the same levels, for every lane).
+  template <int N>
+  __attribute__((always_inline)) void PrefetchN(typename Lanes<N>::F u, typename Lanes<N>::F v,
+                                                typename Lanes<N>::F lod) const {
+    using F = typename Lanes<N>::F;
+    using I = typename Lanes<N>::I;
+    const F zero = {};
+    const F lc = lod > zero ? lod : zero;
+    const I above = lc >= top_;
+    const F lcc = above ? zero : lc;
+    const I k = __builtin_convertvector(lcc, I);
+    const F f = lcc - __builtin_convertvector(k, F);
+    const I hi = f >= 0.75f;
+    const I need = (f > 0.25f) & (f < 0.75f);
+    const I kp = hi ? k + 1 : k;
     const int top = static_cast<int>(lv_.size()) - 1;
-    const bool any = need[0] | need[1] | need[2] | need[3];
-    for (int j = 0; j < 4; ++j) {
+    bool any = false;
+    for (int j = 0; j < N; ++j) any = any || need[j] != 0;
+    for (int j = 0; j < N; ++j) {
       const Level& a = lv_[static_cast<std::size_t>(std::min(kp[j], top))];
       PrefetchLevel(a, u[j] * a.scale, v[j] * a.scale);
       if (any) {
@@ -154,34 +176,41 @@ class Texture {
       }
     }
   }
+  void Prefetch4(v4f u, v4f v, v4f lod) const { PrefetchN<4>(u, v, lod); }
 
-  /// Sample() of four points at once (bit-identical to four scalar calls).
-  v4f Sample4(v4f u, v4f v, v4f lod) const {
-    const v4f zero = {0, 0, 0, 0};
-    const v4f lc = lod > zero ? lod : zero;
-    const v4i above = lc >= top_;  // -1 where the top level (mean) applies
-    const v4f lcc = above ? zero : lc;
-    const v4i k = __builtin_convertvector(lcc, v4i);
-    const v4f f = lcc - __builtin_convertvector(k, v4f);
-    const v4i hi = f >= 0.75f;                    // level k+1 alone
-    const v4i mid = (f > 0.25f) & (f < 0.75f);    // blend of k and k+1
+  /// Sample() of N points at once (bit-identical to N scalar calls).
+  template <int N>
+  __attribute__((always_inline)) typename Lanes<N>::F SampleN(typename Lanes<N>::F u, typename Lanes<N>::F v,
+                                                              typename Lanes<N>::F lod) const {
+    using F = typename Lanes<N>::F;
+    using I = typename Lanes<N>::I;
+    const F zero = {};
+    const F lc = lod > zero ? lod : zero;
+    const I above = lc >= top_;  // -1 where the top level (mean) applies
+    const F lcc = above ? zero : lc;
+    const I k = __builtin_convertvector(lcc, I);
+    const F f = lcc - __builtin_convertvector(k, F);
+    const I hi = f >= 0.75f;                  // level k+1 alone
+    const I mid = (f > 0.25f) & (f < 0.75f);  // blend of k and k+1
     // Each lane's first lookup is at the level it uses alone or first: k+1 for `hi` lanes (k + 1
     // <= top there, as lod < top), k otherwise; a second lookup at k+1 only where some lane blends.
     // Per lane the same texels and the same arithmetic as Sample().
-    const v4i kp = hi ? k + 1 : k;
-    const v4f s0 = Bilinear4(kp, u, v);
-    v4f out = s0;
-    if (mid[0] | mid[1] | mid[2] | mid[3]) {
-      const v4i top = {static_cast<int32_t>(lv_.size()) - 1, static_cast<int32_t>(lv_.size()) - 1,
-                       static_cast<int32_t>(lv_.size()) - 1, static_cast<int32_t>(lv_.size()) - 1};
-      const v4i k1 = k + 1 < top ? k + 1 : top;
-      const v4f s1 = Bilinear4(k1, u, v);
-      const v4f w = 2.0f * (f - 0.25f);
+    const I kp = hi ? k + 1 : k;
+    const F s0 = BilinearN<N>(kp, u, v);
+    F out = s0;
+    bool any = false;
+    for (int j = 0; j < N; ++j) any = any || mid[j] != 0;
+    if (any) {
+      const I top = I{} + (static_cast<int32_t>(lv_.size()) - 1);
+      const I k1 = k + 1 < top ? k + 1 : top;
+      const F s1 = BilinearN<N>(k1, u, v);
+      const F w = 2.0f * (f - 0.25f);
       out = mid ? s0 + w * (s1 - s0) : s0;
     }
-    const v4f mean = {mean_, mean_, mean_, mean_};
+    const F mean = F{} + mean_;
     return above ? mean : out;
   }
+  v4f Sample4(v4f u, v4f v, v4f lod) const { return SampleN<4>(u, v, lod); }
 
   /// Mean |dL/du| per level-k texel along the u axis (a texture statistic for event-rate estimates).
   double MeanGradient(int k) const;
@@ -228,36 +257,46 @@ class Texture {
     __builtin_prefetch(l.data + r0 + x0, 0, 2);
     __builtin_prefetch(l.data + r1 + x1, 0, 2);
   }
-  __attribute__((always_inline)) v4f Bilinear4(v4i k, v4f u, v4f v) const {
-    if (k[0] != k[1] || k[0] != k[2] || k[0] != k[3]) {  // lanes on different levels: one by one
-      v4f out;
-      for (int j = 0; j < 4; ++j) {
+  template <int N>
+  static __attribute__((always_inline)) typename Lanes<N>::I Gather(const uint16_t* t, typename Lanes<N>::I i) {
+    if constexpr (N == 4) {
+      return typename Lanes<N>::I{t[i[0]], t[i[1]], t[i[2]], t[i[3]]};
+    } else {
+      return typename Lanes<N>::I{t[i[0]], t[i[1]], t[i[2]], t[i[3]], t[i[4]], t[i[5]], t[i[6]], t[i[7]]};
+    }
+  }
+  template <int N>
+  __attribute__((always_inline)) typename Lanes<N>::F BilinearN(typename Lanes<N>::I k, typename Lanes<N>::F u,
+                                                                typename Lanes<N>::F v) const {
+    using F = typename Lanes<N>::F;
+    using I = typename Lanes<N>::I;
+    bool one_level = true;
+    for (int j = 1; j < N; ++j) one_level = one_level && k[j] == k[0];
+    if (!one_level) {  // lanes on different levels: one by one
+      F out;
+      for (int j = 0; j < N; ++j) {
         const Level& l = lv_[static_cast<std::size_t>(k[j])];
         out[j] = Bilinear(l, u[j] * l.scale, v[j] * l.scale);
       }
       return out;
     }
     const Level& l = lv_[static_cast<std::size_t>(k[0])];
-    v4f uu = u * l.scale, vv = v * l.scale;
+    F uu = u * l.scale, vv = v * l.scale;
     uu += 0.5f;
     vv += 0.5f;
-    const v4i xi = __builtin_convertvector(uu, v4i), yi = __builtin_convertvector(vv, v4i);
-    const v4f fx = uu - __builtin_convertvector(xi, v4f), fy = vv - __builtin_convertvector(yi, v4f);
-    const v4i xa = (xi - 1) & l.mask, xb = xi & l.mask, ya = (yi - 1) & l.mask, yb = yi & l.mask;
+    const I xi = __builtin_convertvector(uu, I), yi = __builtin_convertvector(vv, I);
+    const F fx = uu - __builtin_convertvector(xi, F), fy = vv - __builtin_convertvector(yi, F);
+    const I xa = (xi - 1) & l.mask, xb = xi & l.mask, ya = (yi - 1) & l.mask, yb = yi & l.mask;
     const int bwm = (1 << l.bw) - 1, bhm = (1 << l.bh) - 1;
-    const v4i x0 = ((xa >> l.bw) << (l.bw + l.bh)) | (xa & bwm), x1 = ((xb >> l.bw) << (l.bw + l.bh)) | (xb & bwm);
-    const v4i r0 = ((ya >> l.bh) << (l.log2n + l.bh)) | ((ya & bhm) << l.bw);
-    const v4i r1 = ((yb >> l.bh) << (l.log2n + l.bh)) | ((yb & bhm) << l.bw);
-    const v4i i00 = r0 + x0, i01 = r0 + x1, i10 = r1 + x0, i11 = r1 + x1;
+    const I x0 = ((xa >> l.bw) << (l.bw + l.bh)) | (xa & bwm), x1 = ((xb >> l.bw) << (l.bw + l.bh)) | (xb & bwm);
+    const I r0 = ((ya >> l.bh) << (l.log2n + l.bh)) | ((ya & bhm) << l.bw);
+    const I r1 = ((yb >> l.bh) << (l.log2n + l.bh)) | ((yb & bhm) << l.bw);
+    const I i00 = r0 + x0, i01 = r0 + x1, i10 = r1 + x0, i11 = r1 + x1;
     const uint16_t* t = l.data;
     // Gathered as integer vectors (no float stores reloaded as a vector: no store-forwarding stall).
-    const v4i ia = {t[i00[0]], t[i00[1]], t[i00[2]], t[i00[3]]};
-    const v4i ib = {t[i01[0]], t[i01[1]], t[i01[2]], t[i01[3]]};
-    const v4i ic = {t[i10[0]], t[i10[1]], t[i10[2]], t[i10[3]]};
-    const v4i id = {t[i11[0]], t[i11[1]], t[i11[2]], t[i11[3]]};
-    const v4f a = __builtin_convertvector(ia, v4f), b = __builtin_convertvector(ib, v4f);
-    const v4f c = __builtin_convertvector(ic, v4f), d = __builtin_convertvector(id, v4f);
-    const v4f top = a + fx * (b - a), bot = c + fx * (d - c);
+    const F a = __builtin_convertvector(Gather<N>(t, i00), F), b = __builtin_convertvector(Gather<N>(t, i01), F);
+    const F c = __builtin_convertvector(Gather<N>(t, i10), F), d = __builtin_convertvector(Gather<N>(t, i11), F);
+    const F top = a + fx * (b - a), bot = c + fx * (d - c);
     return lo_ + step_ * (top + fy * (bot - top));
   }
   void BuildPyramid(std::vector<float> linear, ThreadPool* pool);
