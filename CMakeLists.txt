@@ -22,7 +22,9 @@ endif()
 # across the x86-64 machines we compare on.
 set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
 
-add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# -ffp-contract=off: no multiply-add is fused anywhere, also not in the functions compiled for a wider
+# ISA (target("avx2"), target("avx512f")), so those give the baseline build's values bit for bit.
+add_compile_options(-Wall -Wextra -Wno-unused-parameter -ffp-contract=off)
 if(TSB_WERROR)
   add_compile_options(-Werror)
 endif()
