@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 
+#include <fmt/ranges.h>
+
 #include "the_sean/util/error.hpp"
 #include "the_sean/util/log.hpp"
 #include "the_sean/util/rng.hpp"
@@ -58,7 +60,7 @@ struct OptionTexts {
   std::vector<std::pair<std::string, std::string>> items;
   template <class T>
   void operator()(const char* key, const T& value) {
-    items.emplace_back(key, fmt::format("{}", value));
+    items.emplace_back(key, internal::ValueText(value));
   }
 };
 }  // namespace
@@ -90,10 +92,9 @@ void CheckSceneOptionsForKind(const SceneOptions& options, SceneKind kind, const
   for (std::size_t i = 0; i < set.items.size(); ++i) {
     const std::string& key = set.items[i].first;
     if (set.items[i].second == def.items[i].second || std::find(keys.begin(), keys.end(), key) != keys.end()) continue;
-    std::string list;
-    for (const std::string& k : keys) list += (list.empty() ? "" : "|") + k;
     throw ConfigError(fmt::format("option {} = {} is not used by scene kind {} (it reads {}); remove it",
-                                  JoinKey(path, key), set.items[i].second, EnumToString(kind, SceneKindNames()), list));
+                                  JoinKey(path, key), set.items[i].second, EnumToString(kind, SceneKindNames()),
+                                  fmt::join(keys, "|")));
   }
 }
 

@@ -149,29 +149,46 @@ class Texture {
     PrefetchLevel(b, u * b.scale, v * b.scale);
   }
 
+  /// Per lane, the levels Sample(u, v, lod) reads: lod clamped to [0, levels-1], k = its floor, f its
+  /// fraction; level k alone for f <= 1/4, k+1 alone from 3/4, blended in between.
+  template <int N>
+  struct alignas(sizeof(typename Lanes<N>::F)) LodSplit {  // explicit: see RenderTile's Group
+    typename Lanes<N>::I above;  // -1 where the top level (mean) applies
+    typename Lanes<N>::I k;
+    typename Lanes<N>::F f;
+    typename Lanes<N>::I first;  // level of the first lookup: k+1 where it is used alone, else k
+    typename Lanes<N>::I mid;    // -1 where k and k+1 are blended
+    bool any_mid;
+  };
+  template <int N>
+  __attribute__((always_inline)) LodSplit<N> SplitLod(typename Lanes<N>::F lod) const {
+    using F = typename Lanes<N>::F;
+    using I = typename Lanes<N>::I;
+    LodSplit<N> s;
+    const F zero = {};
+    const F lc = lod > zero ? lod : zero;
+    s.above = lc >= top_;
+    const F lcc = s.above ? zero : lc;
+    s.k = __builtin_convertvector(lcc, I);
+    s.f = lcc - __builtin_convertvector(s.k, F);
+    s.first = s.f >= 0.75f ? s.k + 1 : s.k;
+    s.mid = (s.f > 0.25f) & (s.f < 0.75f);
+    s.any_mid = false;
+    for (int j = 0; j < N; ++j) s.any_mid = s.any_mid || s.mid[j] != 0;
+    return s;
+  }
+
   /// Prefetches the texels that SampleN(u, v, lod) reads (the same levels, for every lane).
   template <int N>
   __attribute__((always_inline)) void PrefetchN(typename Lanes<N>::F u, typename Lanes<N>::F v,
                                                 typename Lanes<N>::F lod) const {
-    using F = typename Lanes<N>::F;
-    using I = typename Lanes<N>::I;
-    const F zero = {};
-    const F lc = lod > zero ? lod : zero;
-    const I above = lc >= top_;
-    const F lcc = above ? zero : lc;
-    const I k = __builtin_convertvector(lcc, I);
-    const F f = lcc - __builtin_convertvector(k, F);
-    const I hi = f >= 0.75f;
-    const I need = (f > 0.25f) & (f < 0.75f);
-    const I kp = hi ? k + 1 : k;
+    const LodSplit<N> s = SplitLod<N>(lod);
     const int top = static_cast<int>(lv_.size()) - 1;
-    bool any = false;
-    for (int j = 0; j < N; ++j) any = any || need[j] != 0;
     for (int j = 0; j < N; ++j) {
-      const Level& a = lv_[static_cast<std::size_t>(std::min(kp[j], top))];
+      const Level& a = lv_[static_cast<std::size_t>(std::min(s.first[j], top))];
       PrefetchLevel(a, u[j] * a.scale, v[j] * a.scale);
-      if (any) {
-        const Level& b = lv_[static_cast<std::size_t>(std::min(k[j] + 1, top))];
+      if (s.any_mid) {
+        const Level& b = lv_[static_cast<std::size_t>(std::min(s.k[j] + 1, top))];
         PrefetchLevel(b, u[j] * b.scale, v[j] * b.scale);
       }
     }
@@ -184,31 +201,21 @@ class Texture {
                                                               typename Lanes<N>::F lod) const {
     using F = typename Lanes<N>::F;
     using I = typename Lanes<N>::I;
-    const F zero = {};
-    const F lc = lod > zero ? lod : zero;
-    const I above = lc >= top_;  // -1 where the top level (mean) applies
-    const F lcc = above ? zero : lc;
-    const I k = __builtin_convertvector(lcc, I);
-    const F f = lcc - __builtin_convertvector(k, F);
-    const I hi = f >= 0.75f;                  // level k+1 alone
-    const I mid = (f > 0.25f) & (f < 0.75f);  // blend of k and k+1
-    // Each lane's first lookup is at the level it uses alone or first: k+1 for `hi` lanes (k + 1
-    // <= top there, as lod < top), k otherwise; a second lookup at k+1 only where some lane blends.
-    // Per lane the same texels and the same arithmetic as Sample().
-    const I kp = hi ? k + 1 : k;
-    const F s0 = BilinearN<N>(kp, u, v);
+    const LodSplit<N> s = SplitLod<N>(lod);
+    // Each lane's first lookup is at the level it uses alone or first: k+1 for lanes with f >= 3/4
+    // (k + 1 <= top there, as lod < top), k otherwise; a second lookup at k+1 only where some lane
+    // blends. Per lane the same texels and the same arithmetic as Sample().
+    const F s0 = BilinearN<N>(s.first, u, v);
     F out = s0;
-    bool any = false;
-    for (int j = 0; j < N; ++j) any = any || mid[j] != 0;
-    if (any) {
+    if (s.any_mid) {
       const I top = I{} + (static_cast<int32_t>(lv_.size()) - 1);
-      const I k1 = k + 1 < top ? k + 1 : top;
+      const I k1 = s.k + 1 < top ? s.k + 1 : top;
       const F s1 = BilinearN<N>(k1, u, v);
-      const F w = 2.0f * (f - 0.25f);
-      out = mid ? s0 + w * (s1 - s0) : s0;
+      const F w = 2.0f * (s.f - 0.25f);
+      out = s.mid ? s0 + w * (s1 - s0) : s0;
     }
     const F mean = F{} + mean_;
-    return above ? mean : out;
+    return s.above ? mean : out;
   }
   v4f Sample4(v4f u, v4f v, v4f lod) const { return SampleN<4>(u, v, lod); }
 
