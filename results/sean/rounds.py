@@ -1,8 +1,10 @@
 """Shared pieces of the tuning rounds' decide.py scripts (results/sean/tune9 ... tune12): seed
 results per (name, twin) from sweep runs.csv files, their means, the mean per-twin change against a
-baseline, the twins worse by > 10 %, the per-twin Markdown table, and round 11/12's rule.
+baseline, the twins worse by > 10 %, the per-twin Markdown table, round 11/12's rule, and the SEAN
+share of runs (run_times, share_table; share18/collect.py, tune13/share.py).
 
 Each decide.py keeps its own rule as its README states it; this module only holds what they share."""
+import collections
 import csv
 import os
 import statistics as st
@@ -12,6 +14,36 @@ import statistics as st
 RPG_MVSEC_TWINS = ["rpg_box_s101", "rpg_monitor_s102", "mvsec1_post_s103", "mvsec3_post_s104"]
 DSEC_TWINS = ["dsec_a_post_s105", "dsec_e_post_s106"]
 TUNING_TWINS = RPG_MVSEC_TWINS + DSEC_TWINS
+
+# Top-level stages of a run's timing.csv: their sum is the run time of the SEAN share
+# (../twins-r4/share.py); trigger_decide + trigger_observe is SEAN, sean_train its training steps.
+TOP_STAGES = {"read_events", "event_update", "trigger_decide", "ts_render", "aa_render", "initialization",
+              "trigger_observe", "tracking", "mapping"}
+
+
+def run_times(run_dir):
+    """(SEAN ms, of it training ms, run ms) from run_dir/timing.csv."""
+    t = {x["stage"]: float(x["total_ms"]) for x in csv.DictReader(open(os.path.join(run_dir, "timing.csv")))}
+    return (t.get("trigger_decide", 0.0) + t.get("trigger_observe", 0.0), t.get("sean_train", 0.0),
+            sum(v for k, v in t.items() if k in TOP_STAGES))
+
+
+def share_table(rows, columns):
+    """Markdown table of the SEAN share per group: rows are (group tuple, SEAN ms, training ms, run ms,
+    decisions), summed per group; `columns` names the group fields."""
+    acc = collections.defaultdict(lambda: [0.0, 0.0, 0.0, 0])
+    for group, sean, train, run, decisions in rows:
+        a = acc[group]
+        a[0] += sean
+        a[1] += train
+        a[2] += run
+        a[3] += decisions
+    print("| " + " | ".join(columns) + " | SEAN share | SEAN ms per tick | of it training | share without training |")
+    print("|---" * (len(columns) + 4) + "|")
+    for group in sorted(acc):
+        s, tr, tot, n = acc[group]
+        print("| %s | %.1f %% | %.3f | %.3f | %.1f %% |" % (" | ".join(group), 100 * s / tot, s / n, tr / n,
+                                                         100 * (s - tr) / tot))
 
 
 class Runs:
