@@ -149,7 +149,6 @@ struct TileState {
   float invz = 0.0f;     // max inverse depth at the last render
   float cx[4], cy[4];    // corner rays
   float mx = 0, my = 0;  // centre ray
-  float fcx = 0, fcy = 0;  // image flow at the centre with the tile's own inverse depth (scratch)
   float mag = 1.0f;      // max magnification in the tile
   bool border = false;
   bool render = false;
@@ -185,7 +184,7 @@ struct Cam {
   const float* Block(int t) const { return state.data() + static_cast<std::size_t>(t) * kStateArrays * tile_px2; }
   std::vector<TileState> tiles;
   // Per-tile copies for Flows' four-tile path (index = tile).
-  std::vector<float> soa_invz, soa_fcx, soa_fcy, soa_f, soa_mag, soa_cx[4], soa_cy[4];
+  std::vector<float> soa_invz, soa_fcx, soa_fcy, soa_f, soa_mag, soa_mx, soa_my, soa_cx[4], soa_cy[4];
   std::vector<CameraPlane<float>> planes;
   std::vector<RenderPlane> rplanes;  // parallel to planes
   std::vector<float> plane_boxes;    // bx0, bx1, by0, by1 of each of planes (TileCandidates)
@@ -343,13 +342,17 @@ EventSimulator::EventSimulator(Scene scene, const std::vector<Texture>* textures
       ts.border = tx == 0 || ty == 0 || tx == c.grid.nx - 1 || ty == c.grid.ny - 1;
     }
     const std::size_t ntile = c.tiles.size();
-    for (auto* v : {&c.soa_invz, &c.soa_fcx, &c.soa_fcy, &c.soa_f, &c.soa_mag}) v->assign(ntile, 0.0f);
+    for (auto* v : {&c.soa_invz, &c.soa_fcx, &c.soa_fcy, &c.soa_f, &c.soa_mag, &c.soa_mx, &c.soa_my}) {
+      v->assign(ntile, 0.0f);
+    }
     for (int k = 0; k < 4; ++k) {
       c.soa_cx[k].resize(ntile);
       c.soa_cy[k].resize(ntile);
     }
     for (std::size_t t = 0; t < ntile; ++t) {
       c.soa_mag[t] = c.tiles[t].mag;
+      c.soa_mx[t] = c.tiles[t].mx;
+      c.soa_my[t] = c.tiles[t].my;
       for (int k = 0; k < 4; ++k) {
         c.soa_cx[k][t] = c.tiles[t].cx[k];
         c.soa_cy[k][t] = c.tiles[t].cy[k];
@@ -396,23 +399,33 @@ float EventSimulator::Impl::Flows(Cam& c, bool next_slot) const {
   auto flow = [&](float x, float y, float iz, float* fx, float* fy) { FlowOf<float>(x, y, iz, vw, fx, fy); };
   const int nx = c.grid.nx, ny = c.grid.ny;
   const std::size_t nt = c.tiles.size();
-  // Structure-of-arrays copies for the four-tile path: inverse depth and centre flow per tile.
+  // Structure-of-arrays copies: inverse depth and centre flow per tile (four tiles at a time; the
+  // same expression per lane as the scalar flow()).
   float* siz = c.soa_invz.data();
   float* sfx = c.soa_fcx.data();
   float* sfy = c.soa_fcy.data();
-  for (std::size_t t = 0; t < nt; ++t) {
-    TileState& ts = c.tiles[t];
-    flow(ts.mx, ts.my, ts.invz, &ts.fcx, &ts.fcy);
-    siz[t] = ts.invz;
-    sfx[t] = ts.fcx;
-    sfy[t] = ts.fcy;
+  const float* smx = c.soa_mx.data();
+  const float* smy = c.soa_my.data();
+  std::size_t t0 = 0;
+  for (; t0 + 4 <= nt; t0 += 4) {
+    const v4f iz = {c.tiles[t0].invz, c.tiles[t0 + 1].invz, c.tiles[t0 + 2].invz, c.tiles[t0 + 3].invz};
+    v4f fx, fy;
+    FlowOf<v4f>(Load4(smx + t0), Load4(smy + t0), iz, vw, &fx, &fy);
+    std::memcpy(siz + t0, &iz, 16);
+    std::memcpy(sfx + t0, &fx, 16);
+    std::memcpy(sfy + t0, &fy, 16);
+  }
+  for (; t0 < nt; ++t0) {
+    siz[t0] = c.tiles[t0].invz;
+    flow(smx[t0], smy[t0], siz[t0], &sfx[t0], &sfy[t0]);
   }
   const float iz_near = static_cast<float>(1.0 / z_near);
   float* fout = c.soa_f.data();
-  // One tile, any position (the reference; border tiles).
+  // One tile, any position (the reference; rows narrower than four tiles).
   auto one = [&](int tx, int ty) {
-    TileState& ts = c.tiles[static_cast<std::size_t>(ty * nx + tx)];
-    float iz = ts.invz;
+    const std::size_t t = static_cast<std::size_t>(ty * nx + tx);
+    const TileState& ts = c.tiles[t];
+    float iz = siz[t];
     for (int dy = -1; dy <= 1; ++dy) {
       for (int dx = -1; dx <= 1; ++dx) {
         if (dx == 0 && dy == 0) continue;
@@ -422,10 +435,10 @@ float EventSimulator::Impl::Flows(Cam& c, bool next_slot) const {
           niz = iz_near;
           flow(ts.mx, ts.my, niz, &fx, &fy);
         } else {
-          const TileState& nb = c.tiles[static_cast<std::size_t>(y * nx + x)];
-          niz = nb.invz;
-          fx = nb.fcx;
-          fy = nb.fcy;
+          const std::size_t nb = static_cast<std::size_t>(y * nx + x);
+          niz = siz[nb];
+          fx = sfx[nb];
+          fy = sfy[nb];
         }
         // Moves towards this tile (direction -dx, -dy), within a 5 degree tolerance.
         const float dot = -(fx * dx + fy * dy);
@@ -440,18 +453,38 @@ float EventSimulator::Impl::Flows(Cam& c, bool next_slot) const {
       flow(x, y, 0.0f, &rx, &ry);
       best = std::max(best, std::max(fx * fx + fy * fy, rx * rx + ry * ry));
     }
-    fout[static_cast<std::size_t>(ty * nx + tx)] = 1.05f * ts.mag * std::sqrt(best);
+    fout[t] = 1.05f * ts.mag * std::sqrt(best);
   };
-  // Four interior tiles of a row at once (every neighbour inside the image), lane by lane the
-  // same operations in the same order as `one`.
+  // Four tiles tx .. tx + 3 of a row (0 <= tx, tx + 3 < nx), lane by lane the same operations in
+  // the same order as `one`: a neighbour beyond the image border takes the tile's own centre flow
+  // at the scene's nearest depth. Groups may overlap (a tile computed twice gets the same value).
+  const v4f iz_near4 = v4f{} + iz_near;
   auto four = [&](int tx, int ty) {
     const std::size_t t = static_cast<std::size_t>(ty * nx + tx);
     v4f iz = Load4(siz + t);
+    v4f ofx, ofy;  // flow of the own centre at the nearest depth (neighbours beyond the border)
+    FlowOf<v4f>(Load4(smx + t), Load4(smy + t), iz_near4, vw, &ofx, &ofy);
     for (int dy = -1; dy <= 1; ++dy) {
+      const int y = ty + dy;
       for (int dx = -1; dx <= 1; ++dx) {
         if (dx == 0 && dy == 0) continue;
-        const std::size_t nb = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(t) + dy * nx + dx);
-        const v4f niz = Load4(siz + nb), fx = Load4(sfx + nb), fy = Load4(sfy + nb);
+        v4f niz = iz_near4, fx = ofx, fy = ofy;
+        if (y >= 0 && y < ny) {
+          const int x = tx + dx;  // lane j: column x + j
+          const std::size_t nb = static_cast<std::size_t>(y * nx);
+          if (x >= 0 && x + 3 < nx) {
+            niz = Load4(siz + nb + x);
+            fx = Load4(sfx + nb + x);
+            fy = Load4(sfy + nb + x);
+          } else {
+            for (int j = 0; j < 4; ++j) {
+              if (x + j < 0 || x + j >= nx) continue;
+              niz[j] = siz[nb + x + j];
+              fx[j] = sfx[nb + x + j];
+              fy[j] = sfy[nb + x + j];
+            }
+          }
+        }
         const float fdx = static_cast<float>(dx), fdy = static_cast<float>(dy), fd2 = static_cast<float>(dx * dx + dy * dy);
         const v4f dot = -(fx * fdx + fy * fdy);
         const v4i ok = (niz > iz) & (dot > -0.09f * Sqrt4((fx * fx + fy * fy) * fd2));
@@ -473,14 +506,13 @@ float EventSimulator::Impl::Flows(Cam& c, bool next_slot) const {
     std::memcpy(fout + t, &f, 16);
   };
   for (int ty = 0; ty < ny; ++ty) {
-    if (ty == 0 || ty == ny - 1 || nx < 3) {
+    if (nx < 4) {
       for (int tx = 0; tx < nx; ++tx) one(tx, ty);
       continue;
     }
-    one(0, ty);
-    int tx = 1;
-    for (; tx + 4 <= nx - 1; tx += 4) four(tx, ty);
-    for (; tx < nx; ++tx) one(tx, ty);
+    int tx = 0;
+    for (; tx + 4 <= nx; tx += 4) four(tx, ty);
+    if (tx < nx) four(nx - 4, ty);  // overlapping last group
   }
   float fmax = 0.0f;
   for (std::size_t t = 0; t < nt; ++t) {
@@ -646,9 +678,8 @@ __attribute__((always_inline)) inline void EventSimulator::Impl::RenderTileLanes
         const RenderPlane& p = rp[cd[k]];
         // Nearest first: once every lane has a hit nearer than this plane can be, stop (a plane
         // tested beyond that point cannot change any lane: z >= zmin >= bz fails z < bz).
-        float bz_max = bz[0];
-        for (int j = 1; j < N; ++j) bz_max = std::max(bz_max, bz[j]);
-        if (p.zmin >= bz_max) break;
+        // p.zmin >= max_j bz[j] (every bz is finite: 1e30 or a selected z < 1e30).
+        if (AllLanes((F{} + p.zmin) >= bz)) break;
         const F den = p.nx * rx + p.ny * ry + p.nz;
         const F z = p.d / den;
         const F u = z * (p.ux * rx + p.uy * ry + p.uz) - p.ou;
@@ -665,14 +696,13 @@ __attribute__((always_inline)) inline void EventSimulator::Impl::RenderTileLanes
       F pa, pb, kfp;
       bool same = true, textured = true, any_tex = false;
       I tl;  // lanes on a textured plane
-      bool one_plane = sel[0] >= 0;
-      for (int j = 1; j < N; ++j) one_plane = one_plane && sel[j] == sel[0];
+      const bool one_plane = sel[0] >= 0 && AllLanes(sel == (I{} + sel[0]));
       if (one_plane) {
         const RenderPlane& p = rp[sel[0]];
         pa = F{} + p.a;
         pb = F{} + p.b;
         kfp = F{} + p.kfp;
-        for (int j = 0; j < N; ++j) g.tex[j] = p.tex;
+        g.tex[0] = p.tex;  // the only one read for a group on one plane (same)
         textured = any_tex = p.tex != nullptr;
         tl = I{} + (textured ? -1 : 0);
       } else {
@@ -793,18 +823,18 @@ __attribute__((always_inline)) inline void EventSimulator::Impl::RenderTileLanes
       continue;
     }
     int x = xb;
-    for (; x + 4 <= xe; x += 4) {  // four pixels: most cross no threshold
+    for (; x + N <= xe; x += N) {  // N pixels: most cross no threshold
       const std::size_t i = row + x;
-      v4f ln, lp, ref, cp, cm;
-      std::memcpy(&ln, lrow + x, 16);
-      std::memcpy(&lp, lprev + i, 16);
-      std::memcpy(&ref, refs + i, 16);
-      std::memcpy(&cp, cps + i, 16);
-      std::memcpy(&cm, cms + i, 16);
-      std::memcpy(lprev + i, &ln, 16);
-      const v4i fire = (ln >= ref + cp) | (ln <= ref - cm);
-      if (!(fire[0] | fire[1] | fire[2] | fire[3])) continue;
-      for (int j = 0; j < 4; ++j) {
+      F ln, lp, ref, cp, cm;
+      std::memcpy(&ln, lrow + x, sizeof(F));
+      std::memcpy(&lp, lprev + i, sizeof(F));
+      std::memcpy(&ref, refs + i, sizeof(F));
+      std::memcpy(&cp, cps + i, sizeof(F));
+      std::memcpy(&cm, cms + i, sizeof(F));
+      std::memcpy(lprev + i, &ln, sizeof(F));
+      const I fire = (ln >= ref + cp) | (ln <= ref - cm);
+      if (!AnyLane(fire)) continue;
+      for (int j = 0; j < N; ++j) {
         if (fire[j]) crossings(i + j, prow + x + j, ln[j], lp[j]);
       }
     }

@@ -96,8 +96,9 @@ inline void PrepareEdges(CameraPlane<Real>* p) {
     p->ey[k] = ey;
     p->rx[k] = rx;
     p->ry[k] = ry;
+    // times |e| (the squares of floats are exact in double: one rounding before the sqrt)
     p->margin[k] = (1e-4 + 1e-6 * (std::abs(static_cast<double>(rx)) + std::abs(static_cast<double>(ry)))) *
-                   std::hypot(static_cast<double>(ex), static_cast<double>(ey));
+                   std::sqrt(static_cast<double>(ex) * ex + static_cast<double>(ey) * ey);
   }
 }
 
@@ -169,12 +170,23 @@ void TileCandidates(const std::vector<CameraPlane<Real>>& planes, const Real* bo
     const float inf = HUGE_VALF;
     const v4f hi = {down(x1), inf, down(y1), inf};   // bx0 > x1 or by0 > y1: outside
     const v4f lo = {-inf, up(x0), -inf, up(y0)};     // bx1 < x0 or by1 < y0: outside
-    for (; i < n; ++i) {
+    // Outside-bits of plane i: one movmskps of its four comparisons; four planes per round.
+    auto outside_bits = [&](std::size_t k) {
       v4f b;
-      std::memcpy(&b, boxes + 4 * i, 16);
+      std::memcpy(&b, boxes + 4 * k, 16);
       const v4i outside = (b > hi) | (b < lo);
-      if (outside[0] | outside[1] | outside[2] | outside[3]) continue;
-      sat(i);
+      return __builtin_ia32_movmskps(reinterpret_cast<v4f>(outside));
+    };
+    for (; i + 4 <= n; i += 4) {
+      const int m = outside_bits(i) | outside_bits(i + 1) << 4 | outside_bits(i + 2) << 8 | outside_bits(i + 3) << 12;
+      const int any = m | m >> 1 | m >> 2 | m >> 3;  // bit 4k: plane i + k is outside
+      if ((any & 0x1111) == 0x1111) continue;         // the common case: no box overlaps
+      for (int k = 0; k < 4; ++k) {
+        if (((m >> (4 * k)) & 15) == 0) sat(i + static_cast<std::size_t>(k));
+      }
+    }
+    for (; i < n; ++i) {
+      if (outside_bits(i) == 0) sat(i);
     }
   }
   for (; i < n; ++i) {

@@ -54,6 +54,27 @@ struct Lanes<8> {
   using I = v8i;
 };
 
+/// Sign bits of the lanes of a comparison mask (lane j true = bit j): movmskps per 128-bit half.
+template <class I>
+__attribute__((always_inline)) inline int LaneBits(I m) {
+  if constexpr (sizeof(I) == 16) {
+    return __builtin_ia32_movmskps(reinterpret_cast<v4f>(m));
+  } else {
+    const v4i lo = __builtin_shufflevector(m, m, 0, 1, 2, 3), hi = __builtin_shufflevector(m, m, 4, 5, 6, 7);
+    return __builtin_ia32_movmskps(reinterpret_cast<v4f>(lo)) |
+           (__builtin_ia32_movmskps(reinterpret_cast<v4f>(hi)) << 4);
+  }
+}
+/// Some / every lane of a comparison mask (-1 or 0 per lane) true.
+template <class I>
+__attribute__((always_inline)) inline bool AnyLane(I m) {
+  return LaneBits(m) != 0;
+}
+template <class I>
+__attribute__((always_inline)) inline bool AllLanes(I m) {
+  return LaneBits(m) == (1 << (sizeof(I) / 4)) - 1;
+}
+
 struct TextureOptions {
   static constexpr bool kIsOptions = true;
   int size_log2 = 11;              ///< period N = 2^size_log2 texels
@@ -173,8 +194,7 @@ class Texture {
     s.f = lcc - __builtin_convertvector(s.k, F);
     s.first = s.f >= 0.75f ? s.k + 1 : s.k;
     s.mid = (s.f > 0.25f) & (s.f < 0.75f);
-    s.any_mid = false;
-    for (int j = 0; j < N; ++j) s.any_mid = s.any_mid || s.mid[j] != 0;
+    s.any_mid = AnyLane(s.mid);
     return s;
   }
 
@@ -277,8 +297,7 @@ class Texture {
                                                                 typename Lanes<N>::F v) const {
     using F = typename Lanes<N>::F;
     using I = typename Lanes<N>::I;
-    bool one_level = true;
-    for (int j = 1; j < N; ++j) one_level = one_level && k[j] == k[0];
+    const bool one_level = AllLanes(k == (I{} + k[0]));
     if (!one_level) {  // lanes on different levels: one by one
       F out;
       for (int j = 0; j < N; ++j) {
