@@ -121,6 +121,38 @@ struct StereoSetup {
   }
 };
 
+TEST(EventSimulator, FlowBoundOfATranslationIsTheAnalyticImageSpeedOnEveryTileGrid) {
+  // Camera translating at v along x in front of a plane at Z: every point moves at v / Z in
+  // normalised coordinates, so each tile's bound is 1.05 (the bound's margin) x its largest pixel
+  // magnification x v / Z, and the largest over tiles is 1.05 mag_max v / Z. With the scene's
+  // nearest depth at Z / 2, unseen geometry beyond the right border (whose flow points into the
+  // image) may be twice as near: the right border tiles' bound doubles. Widths 40, 64, 88 with 16 px
+  // tiles give rows of 3, 4 and 6 tiles: the scalar path, one four-tile group with both borders in
+  // its lanes, and two overlapping groups.
+  const double Z = 2.0, v = 1.5;
+  for (int width : {40, 64, 88}) {
+    for (double near_factor : {1.0, 0.5}) {
+      PinholeSpec cam;
+      cam.width = width;
+      cam.height = 32;
+      const SimCamera left = PinholeCamera(cam);
+      const double texel_m = 0.35 * Z * left.rays.alpha_min;
+      const std::vector<Texture> tex = {
+          AnalyticTexture(8, texel_m, 1.0 / 0.35, [](double u, double) { return -2.0 + std::sin(40.0 * u); })};
+      EventSimulator sim(FrontoParallelPlane(Z, 20.0, texel_m), &tex, ConstantVelocity(kT0, 0.2, Vec3(v, 0, 0)), {left},
+                         Clean(0.1), RenderOptions(), 0.35, near_factor * Z, 1, 1);
+      Collected out;
+      sim.Run(kT0, kT0 + 50 * kNsPerMs, Collect(&out, 1));
+      float mag_max = 0.0f;
+      for (float m : left.rays.mag) mag_max = std::max(mag_max, m);
+      const double expected = 1.05 * mag_max * v / (near_factor * Z);
+      EXPECT_NEAR(sim.stats().max_flow_bound_px_s / expected, 1.0, 1e-5)
+          << "width " << width << " near " << near_factor;
+      EXPECT_GT(out.cams[0].size(), 100u) << "width " << width;
+    }
+  }
+}
+
 TEST(EventSimulator, RightCameraSeesEdgesAtLeftMinusFocalTimesBaselineOverDepth) {
   StereoSetup s;
   // Ideal thresholds, but references starting at random levels so that the threshold phase of
