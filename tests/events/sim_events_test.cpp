@@ -126,29 +126,56 @@ TEST(EventSimulator, FlowBoundOfATranslationIsTheAnalyticImageSpeedOnEveryTileGr
   // normalised coordinates, so each tile's bound is 1.05 (the bound's margin) x its largest pixel
   // magnification x v / Z, and the largest over tiles is 1.05 mag_max v / Z. With the scene's
   // nearest depth at Z / 2, unseen geometry beyond the right border (whose flow points into the
-  // image) may be twice as near: the right border tiles' bound doubles. Widths 40, 64, 88 with 16 px
-  // tiles give rows of 3, 4 and 6 tiles: the scalar path, one four-tile group with both borders in
-  // its lanes, and two overlapping groups.
+  // image) may be twice as near: the right border tiles' bound doubles. Widths 40, 64, 88, 128, 152
+  // with 16 px tiles give rows of 3, 4, 6, 8 and 10 tiles: for groups of 4 tiles (SSE2) and of 8
+  // (AVX2, where the CPU has it) the scalar path, one group with both borders in its lanes, and
+  // overlapping groups.
   const double Z = 2.0, v = 1.5;
-  for (int width : {40, 64, 88}) {
-    for (double near_factor : {1.0, 0.5}) {
-      PinholeSpec cam;
-      cam.width = width;
-      cam.height = 32;
-      const SimCamera left = PinholeCamera(cam);
-      const double texel_m = 0.35 * Z * left.rays.alpha_min;
-      const std::vector<Texture> tex = {
-          AnalyticTexture(8, texel_m, 1.0 / 0.35, [](double u, double) { return -2.0 + std::sin(40.0 * u); })};
-      EventSimulator sim(FrontoParallelPlane(Z, 20.0, texel_m), &tex, ConstantVelocity(kT0, 0.2, Vec3(v, 0, 0)), {left},
-                         Clean(0.1), RenderOptions(), 0.35, near_factor * Z, 1, 1);
-      Collected out;
-      sim.Run(kT0, kT0 + 50 * kNsPerMs, Collect(&out, 1));
-      float mag_max = 0.0f;
-      for (float m : left.rays.mag) mag_max = std::max(mag_max, m);
-      const double expected = 1.05 * mag_max * v / (near_factor * Z);
-      EXPECT_NEAR(sim.stats().max_flow_bound_px_s / expected, 1.0, 1e-5)
-          << "width " << width << " near " << near_factor;
-      EXPECT_GT(out.cams[0].size(), 100u) << "width " << width;
+  std::vector<int> lanes = {4};
+  if (__builtin_cpu_supports("avx2")) lanes.push_back(8);
+  for (int width : {40, 64, 88, 128, 152}) {
+    for (int lane : lanes) {
+      for (double near_factor : {1.0, 0.5}) {
+        RenderOptions render;
+        render.lanes = lane;
+        PinholeSpec cam;
+        cam.width = width;
+        cam.height = 48;  // three rows of tiles
+        const SimCamera left = PinholeCamera(cam);
+        const double texel_m = 0.35 * Z * left.rays.alpha_min;
+        const std::vector<Texture> tex = {
+            AnalyticTexture(8, texel_m, 1.0 / 0.35, [](double u, double) { return -2.0 + std::sin(40.0 * u); })};
+        EventSimulator sim(FrontoParallelPlane(Z, 20.0, texel_m), &tex, ConstantVelocity(kT0, 0.2, Vec3(v, 0, 0)),
+                           {left}, Clean(0.1), render, 0.35, near_factor * Z, 1, 1);
+        Collected out;
+        sim.Run(kT0, kT0 + 50 * kNsPerMs, Collect(&out, 1));
+        float mag_max = 0.0f;
+        for (float m : left.rays.mag) mag_max = std::max(mag_max, m);
+        const double expected = 1.05 * mag_max * v / (near_factor * Z);
+        EXPECT_NEAR(sim.stats().max_flow_bound_px_s / expected, 1.0, 1e-5)
+            << "width " << width << " lanes " << lane << " near " << near_factor;
+        // Per tile: the content moves towards -x, so the near unseen geometry can enter the right
+        // column (from the right) and the top and bottom rows (from the diagonal neighbours above /
+        // below, whose flow is within the 5 degree tolerance of pointing inwards), not the others.
+        const std::vector<float> f = sim.TileFlowBounds(0);
+        const int nx = (width + 15) / 16, ny = 3;
+        ASSERT_EQ(f.size(), static_cast<std::size_t>(nx * ny));
+        for (int ty = 0; ty < ny; ++ty) {
+          for (int tx = 0; tx < nx; ++tx) {
+            float mag = 0.0f;  // the tile's largest magnification
+            for (int y = 16 * ty; y < std::min(cam.height, 16 * ty + 16); ++y) {
+              for (int x = 16 * tx; x < std::min(width, 16 * tx + 16); ++x) {
+                mag = std::max(mag, left.rays.mag[static_cast<std::size_t>(y) * width + x]);
+              }
+            }
+            const bool enters = near_factor < 1.0 && (ty == 0 || ty == ny - 1 || tx == nx - 1);
+            const double e = 1.05 * mag * v / ((enters ? near_factor : 1.0) * Z);
+            EXPECT_NEAR(f[static_cast<std::size_t>(ty * nx + tx)] / e, 1.0, 1e-5)
+                << "tile " << tx << "," << ty << " width " << width << " lanes " << lane << " near " << near_factor;
+          }
+        }
+        EXPECT_GT(out.cams[0].size(), 100u) << "width " << width;
+      }
     }
   }
 }

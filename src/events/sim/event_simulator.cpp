@@ -183,7 +183,7 @@ struct Cam {
   float* Block(int t) { return state.data() + static_cast<std::size_t>(t) * kStateArrays * tile_px2; }
   const float* Block(int t) const { return state.data() + static_cast<std::size_t>(t) * kStateArrays * tile_px2; }
   std::vector<TileState> tiles;
-  // Per-tile copies for Flows' four-tile path (index = tile).
+  // Per-tile copies for Flows' vector path (index = tile; invz, fcx, fcy in rows padded to nx + 2).
   std::vector<float> soa_invz, soa_fcx, soa_fcy, soa_f, soa_mag, soa_mx, soa_my, soa_cx[4], soa_cy[4];
   std::vector<CameraPlane<float>> planes;
   std::vector<RenderPlane> rplanes;  // parallel to planes
@@ -222,6 +222,10 @@ struct EventSimulator::Impl {
   void MakeRenderPlanes(Cam* c) const;
   /// Flow bounds of every tile of camera c for its current twist (into fnext or fnow); returns the max.
   float Flows(Cam& c, bool next_slot) const;
+  /// Flows with groups of N tiles (every N gives the same values); 8 in FlowsAvx2.
+  template <int N>
+  __attribute__((always_inline)) inline float FlowsLanes(Cam& c, bool next_slot) const;
+  float FlowsAvx2(Cam& c, bool next_slot) const;
   /// Renders tile t of camera ci at t_new (emit: threshold crossings against the previous render),
   /// N = render_lanes pixels per vector group; every N gives the same values.
   void RenderTile(int ci, int t, int64_t t_new, bool emit);
@@ -342,9 +346,10 @@ EventSimulator::EventSimulator(Scene scene, const std::vector<Texture>* textures
       ts.border = tx == 0 || ty == 0 || tx == c.grid.nx - 1 || ty == c.grid.ny - 1;
     }
     const std::size_t ntile = c.tiles.size();
-    for (auto* v : {&c.soa_invz, &c.soa_fcx, &c.soa_fcy, &c.soa_f, &c.soa_mag, &c.soa_mx, &c.soa_my}) {
-      v->assign(ntile, 0.0f);
-    }
+    for (auto* v : {&c.soa_f, &c.soa_mag, &c.soa_mx, &c.soa_my}) v->assign(ntile, 0.0f);
+    // Flows' padded rows: nx + 2 columns.
+    const std::size_t padded = static_cast<std::size_t>(c.grid.nx + 2) * c.grid.ny;
+    for (auto* v : {&c.soa_invz, &c.soa_fcx, &c.soa_fcy}) v->assign(padded, 0.0f);
     for (int k = 0; k < 4; ++k) {
       c.soa_cx[k].resize(ntile);
       c.soa_cy[k].resize(ntile);
@@ -370,6 +375,14 @@ EventSimulator::~EventSimulator() = default;
 
 const SimStats& EventSimulator::stats() const { return impl_->stats; }
 
+std::vector<float> EventSimulator::TileFlowBounds(int camera) const {
+  TSB_ENSURE(camera >= 0 && camera < static_cast<int>(impl_->cams.size()), ConfigError,
+             "camera {} does not exist (the simulator has {})", camera, impl_->cams.size());
+  std::vector<float> f;
+  for (const auto& ts : impl_->cams[static_cast<std::size_t>(camera)].tiles) f.push_back(ts.fnow);
+  return f;
+}
+
 // Flow bounds [px/s] of static points in each tile for the camera twist (c.v, c.w): the image
 // Jacobian of a point (x, y, 1/Z) (Chaumette & Hutchinson 2006), evaluated at the tile corners with
 // the tile's largest inverse depth, times the largest pixel magnification. Nearer content can
@@ -386,6 +399,23 @@ inline void FlowOf(V x, V y, V iz, const float* vw, V* fx, V* fy) {
   *fy = (-vy + y * vz) * iz + (1.0f + y * y) * wx - x * y * wy - x * wz;
 }
 inline v4f Sqrt4(v4f x) { return __builtin_ia32_sqrtps(x); }
+/// sqrtps on each 128-bit half (IEEE sqrt per lane; VEX-encoded inside AVX2 code).
+template <class F>
+__attribute__((always_inline)) inline F SqrtN(F x) {
+  if constexpr (sizeof(F) == 16) {
+    return __builtin_ia32_sqrtps(x);
+  } else {
+    const v4f lo = __builtin_ia32_sqrtps(__builtin_shufflevector(x, x, 0, 1, 2, 3));
+    const v4f hi = __builtin_ia32_sqrtps(__builtin_shufflevector(x, x, 4, 5, 6, 7));
+    return __builtin_shufflevector(lo, hi, 0, 1, 2, 3, 4, 5, 6, 7);
+  }
+}
+template <class F>
+__attribute__((always_inline)) inline F LoadN(const float* p) {
+  F v;
+  std::memcpy(&v, p, sizeof(F));
+  return v;
+}
 inline v4f Load4(const float* p) {
   v4f v;
   std::memcpy(&v, p, 16);
@@ -394,30 +424,49 @@ inline v4f Load4(const float* p) {
 }  // namespace
 
 float EventSimulator::Impl::Flows(Cam& c, bool next_slot) const {
+  return render_lanes == 8 ? FlowsAvx2(c, next_slot) : FlowsLanes<4>(c, next_slot);
+}
+
+__attribute__((target("avx2"))) float EventSimulator::Impl::FlowsAvx2(Cam& c, bool next_slot) const {
+  return FlowsLanes<8>(c, next_slot);
+}
+
+template <int N>
+__attribute__((always_inline)) inline float EventSimulator::Impl::FlowsLanes(Cam& c, bool next_slot) const {
+  using F = typename Lanes<N>::F;
+  using I = typename Lanes<N>::I;
   const float vw[6] = {static_cast<float>(c.v.x()), static_cast<float>(c.v.y()), static_cast<float>(c.v.z()),
                        static_cast<float>(c.w.x()), static_cast<float>(c.w.y()), static_cast<float>(c.w.z())};
   auto flow = [&](float x, float y, float iz, float* fx, float* fy) { FlowOf<float>(x, y, iz, vw, fx, fy); };
   const int nx = c.grid.nx, ny = c.grid.ny;
   const std::size_t nt = c.tiles.size();
-  // Structure-of-arrays copies: inverse depth and centre flow per tile (four tiles at a time; the
-  // same expression per lane as the scalar flow()).
+  // Structure-of-arrays copies of the inverse depth and the centre flow per tile, rows padded by
+  // one column on each side (tile (x, y) at y * (nx + 2) + x + 1; the padding is never selected),
+  // so that a group's neighbour columns load as one vector. Four tiles at a time, the same
+  // expression per lane as the scalar flow().
+  const std::size_t stride = static_cast<std::size_t>(nx) + 2;
+  auto pad = [&](int x, int y) { return static_cast<std::size_t>(y) * stride + static_cast<std::size_t>(x + 1); };
   float* siz = c.soa_invz.data();
   float* sfx = c.soa_fcx.data();
   float* sfy = c.soa_fcy.data();
   const float* smx = c.soa_mx.data();
   const float* smy = c.soa_my.data();
-  std::size_t t0 = 0;
-  for (; t0 + 4 <= nt; t0 += 4) {
-    const v4f iz = {c.tiles[t0].invz, c.tiles[t0 + 1].invz, c.tiles[t0 + 2].invz, c.tiles[t0 + 3].invz};
-    v4f fx, fy;
-    FlowOf<v4f>(Load4(smx + t0), Load4(smy + t0), iz, vw, &fx, &fy);
-    std::memcpy(siz + t0, &iz, 16);
-    std::memcpy(sfx + t0, &fx, 16);
-    std::memcpy(sfy + t0, &fy, 16);
-  }
-  for (; t0 < nt; ++t0) {
-    siz[t0] = c.tiles[t0].invz;
-    flow(smx[t0], smy[t0], siz[t0], &sfx[t0], &sfy[t0]);
+  for (int y = 0; y < ny; ++y) {
+    const std::size_t t = static_cast<std::size_t>(y) * nx, q = pad(0, y);
+    int x = 0;
+    for (; x + 4 <= nx; x += 4) {
+      const TileState* ts = c.tiles.data() + t + x;
+      const v4f iz = {ts[0].invz, ts[1].invz, ts[2].invz, ts[3].invz};
+      v4f fx, fy;
+      FlowOf<v4f>(Load4(smx + t + x), Load4(smy + t + x), iz, vw, &fx, &fy);
+      std::memcpy(siz + q + x, &iz, 16);
+      std::memcpy(sfx + q + x, &fx, 16);
+      std::memcpy(sfy + q + x, &fy, 16);
+    }
+    for (; x < nx; ++x) {
+      siz[q + x] = c.tiles[t + x].invz;
+      flow(smx[t + x], smy[t + x], siz[q + x], &sfx[q + x], &sfy[q + x]);
+    }
   }
   const float iz_near = static_cast<float>(1.0 / z_near);
   float* fout = c.soa_f.data();
@@ -425,7 +474,7 @@ float EventSimulator::Impl::Flows(Cam& c, bool next_slot) const {
   auto one = [&](int tx, int ty) {
     const std::size_t t = static_cast<std::size_t>(ty * nx + tx);
     const TileState& ts = c.tiles[t];
-    float iz = siz[t];
+    float iz = siz[pad(tx, ty)];
     for (int dy = -1; dy <= 1; ++dy) {
       for (int dx = -1; dx <= 1; ++dx) {
         if (dx == 0 && dy == 0) continue;
@@ -435,7 +484,7 @@ float EventSimulator::Impl::Flows(Cam& c, bool next_slot) const {
           niz = iz_near;
           flow(ts.mx, ts.my, niz, &fx, &fy);
         } else {
-          const std::size_t nb = static_cast<std::size_t>(y * nx + x);
+          const std::size_t nb = pad(x, y);
           niz = siz[nb];
           fx = sfx[nb];
           fy = sfy[nb];
@@ -455,64 +504,60 @@ float EventSimulator::Impl::Flows(Cam& c, bool next_slot) const {
     }
     fout[t] = 1.05f * ts.mag * std::sqrt(best);
   };
-  // Four tiles tx .. tx + 3 of a row (0 <= tx, tx + 3 < nx), lane by lane the same operations in
+  // N tiles tx .. tx + N - 1 of a row (0 <= tx, tx + N <= nx), lane by lane the same operations in
   // the same order as `one`: a neighbour beyond the image border takes the tile's own centre flow
   // at the scene's nearest depth. Groups may overlap (a tile computed twice gets the same value).
-  const v4f iz_near4 = v4f{} + iz_near;
-  auto four = [&](int tx, int ty) {
+  const F iz_near_n = F{} + iz_near;
+  I iota;
+  for (int j = 0; j < N; ++j) iota[j] = j;
+  auto group = [&](int tx, int ty) __attribute__((always_inline)) {
     const std::size_t t = static_cast<std::size_t>(ty * nx + tx);
-    v4f iz = Load4(siz + t);
-    v4f ofx, ofy;  // flow of the own centre at the nearest depth (neighbours beyond the border)
-    FlowOf<v4f>(Load4(smx + t), Load4(smy + t), iz_near4, vw, &ofx, &ofy);
+    F iz = LoadN<F>(siz + pad(tx, ty));
+    // Lanes whose neighbour column tx + j + dx lies in the image, for dx = -1, 0, 1.
+    const I col = iota + tx;
+    const I in_col[3] = {col >= 1, col >= 0, col < nx - 1};
+    F ofx, ofy;  // flow of the own centre at the nearest depth (neighbours beyond the border)
+    FlowOf<F>(LoadN<F>(smx + t), LoadN<F>(smy + t), iz_near_n, vw, &ofx, &ofy);
     for (int dy = -1; dy <= 1; ++dy) {
       const int y = ty + dy;
       for (int dx = -1; dx <= 1; ++dx) {
         if (dx == 0 && dy == 0) continue;
-        v4f niz = iz_near4, fx = ofx, fy = ofy;
+        F niz = iz_near_n, fx = ofx, fy = ofy;
         if (y >= 0 && y < ny) {
-          const int x = tx + dx;  // lane j: column x + j
-          const std::size_t nb = static_cast<std::size_t>(y * nx);
-          if (x >= 0 && x + 3 < nx) {
-            niz = Load4(siz + nb + x);
-            fx = Load4(sfx + nb + x);
-            fy = Load4(sfy + nb + x);
-          } else {
-            for (int j = 0; j < 4; ++j) {
-              if (x + j < 0 || x + j >= nx) continue;
-              niz[j] = siz[nb + x + j];
-              fx[j] = sfx[nb + x + j];
-              fy[j] = sfy[nb + x + j];
-            }
-          }
+          const std::size_t nb = pad(tx + dx, y);  // lane j: column tx + j + dx (padding at -1 and nx)
+          const I in = in_col[dx + 1];
+          niz = in ? LoadN<F>(siz + nb) : niz;
+          fx = in ? LoadN<F>(sfx + nb) : fx;
+          fy = in ? LoadN<F>(sfy + nb) : fy;
         }
         const float fdx = static_cast<float>(dx), fdy = static_cast<float>(dy), fd2 = static_cast<float>(dx * dx + dy * dy);
-        const v4f dot = -(fx * fdx + fy * fdy);
-        const v4i ok = (niz > iz) & (dot > -0.09f * Sqrt4((fx * fx + fy * fy) * fd2));
+        const F dot = -(fx * fdx + fy * fdy);
+        const I ok = (niz > iz) & (dot > -0.09f * SqrtN<F>((fx * fx + fy * fy) * fd2));
         iz = ok ? niz : iz;
       }
     }
-    const v4f zero = {0, 0, 0, 0};
-    v4f best = zero;
+    const F zero = {};
+    F best = zero;
     for (int k = 0; k < 4; ++k) {
-      const v4f x = Load4(c.soa_cx[k].data() + t), y = Load4(c.soa_cy[k].data() + t);
-      v4f fx, fy, rx, ry;
-      FlowOf<v4f>(x, y, iz, vw, &fx, &fy);
-      FlowOf<v4f>(x, y, zero, vw, &rx, &ry);
-      const v4f a = fx * fx + fy * fy, b = rx * rx + ry * ry;
-      const v4f mx = a < b ? b : a;  // std::max(a, b)
+      const F x = LoadN<F>(c.soa_cx[k].data() + t), y = LoadN<F>(c.soa_cy[k].data() + t);
+      F fx, fy, rx, ry;
+      FlowOf<F>(x, y, iz, vw, &fx, &fy);
+      FlowOf<F>(x, y, zero, vw, &rx, &ry);
+      const F a = fx * fx + fy * fy, b = rx * rx + ry * ry;
+      const F mx = a < b ? b : a;  // std::max(a, b)
       best = best < mx ? mx : best;
     }
-    const v4f f = 1.05f * Load4(c.soa_mag.data() + t) * Sqrt4(best);
-    std::memcpy(fout + t, &f, 16);
+    const F f = 1.05f * LoadN<F>(c.soa_mag.data() + t) * SqrtN<F>(best);
+    std::memcpy(fout + t, &f, sizeof(F));
   };
   for (int ty = 0; ty < ny; ++ty) {
-    if (nx < 4) {
+    if (nx < N) {
       for (int tx = 0; tx < nx; ++tx) one(tx, ty);
       continue;
     }
     int tx = 0;
-    for (; tx + 4 <= nx; tx += 4) four(tx, ty);
-    if (tx < nx) four(nx - 4, ty);  // overlapping last group
+    for (; tx + N <= nx; tx += N) group(tx, ty);
+    if (tx < nx) group(nx - N, ty);  // overlapping last group
   }
   float fmax = 0.0f;
   for (std::size_t t = 0; t < nt; ++t) {

@@ -150,6 +150,9 @@ class EventSimulator {
   void Run(int64_t t0_ns, int64_t t1_ns, const Sink& sink, const ProgressFn& progress = {});
 
   const SimStats& stats() const;
+  /// Flow bound [px/s] of every tile of camera `camera` (row-major tiles of render.tile_px) after the
+  /// last render step of Run: the bound the schedule uses for the tile's next render.
+  std::vector<float> TileFlowBounds(int camera) const;
 
  private:
   struct Impl;
