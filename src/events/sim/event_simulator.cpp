@@ -398,7 +398,6 @@ inline void FlowOf(V x, V y, V iz, const float* vw, V* fx, V* fy) {
   *fx = (-vx + x * vz) * iz + x * y * wx - (1.0f + x * x) * wy + y * wz;
   *fy = (-vy + y * vz) * iz + (1.0f + y * y) * wx - x * y * wy - x * wz;
 }
-inline v4f Sqrt4(v4f x) { return __builtin_ia32_sqrtps(x); }
 /// sqrtps on each 128-bit half (IEEE sqrt per lane; VEX-encoded inside AVX2 code).
 template <class F>
 __attribute__((always_inline)) inline F SqrtN(F x) {
@@ -414,11 +413,6 @@ template <class F>
 __attribute__((always_inline)) inline F LoadN(const float* p) {
   F v;
   std::memcpy(&v, p, sizeof(F));
-  return v;
-}
-inline v4f Load4(const float* p) {
-  v4f v;
-  std::memcpy(&v, p, 16);
   return v;
 }
 }  // namespace
@@ -458,7 +452,7 @@ __attribute__((always_inline)) inline float EventSimulator::Impl::FlowsLanes(Cam
       const TileState* ts = c.tiles.data() + t + x;
       const v4f iz = {ts[0].invz, ts[1].invz, ts[2].invz, ts[3].invz};
       v4f fx, fy;
-      FlowOf<v4f>(Load4(smx + t + x), Load4(smy + t + x), iz, vw, &fx, &fy);
+      FlowOf<v4f>(LoadN<v4f>(smx + t + x), LoadN<v4f>(smy + t + x), iz, vw, &fx, &fy);
       std::memcpy(siz + q + x, &iz, 16);
       std::memcpy(sfx + q + x, &fx, 16);
       std::memcpy(sfy + q + x, &fy, 16);
