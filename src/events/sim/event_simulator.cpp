@@ -150,7 +150,6 @@ struct TileState {
   float cx[4], cy[4];    // corner rays
   float mx = 0, my = 0;  // centre ray
   float mag = 1.0f;      // max magnification in the tile
-  bool border = false;
   bool render = false;
   // Per-tile statistics (summed in tile order).
   int64_t signal = 0, dropped = 0, pixels = 0, aliased = 0, candidates = 0;
@@ -320,7 +319,7 @@ EventSimulator::EventSimulator(Scene scene, const std::vector<Texture>* textures
       c.hot_rate.push_back(s.hot_pixel_hz_min + (s.hot_pixel_hz_max - s.hot_pixel_hz_min) * ToUnit(Mix64(h)));
       ++k;
     }
-    // Tiles: corner rays, magnification, border flag.
+    // Tiles: corner rays, magnification, centre ray.
     const RayTable& r = c.cam.rays;
     c.tiles.resize(c.grid.size());
     for (int t = 0; t < static_cast<int>(c.grid.size()); ++t) {
@@ -342,8 +341,6 @@ EventSimulator::EventSimulator(Scene scene, const std::vector<Texture>* textures
         ts.mx = r.xf[i];
         ts.my = r.yf[i];
       }
-      const int tx = t % c.grid.nx, ty = t / c.grid.nx;
-      ts.border = tx == 0 || ty == 0 || tx == c.grid.nx - 1 || ty == c.grid.ny - 1;
     }
     const std::size_t ntile = c.tiles.size();
     for (auto* v : {&c.soa_f, &c.soa_mag, &c.soa_mx, &c.soa_my}) v->assign(ntile, 0.0f);
@@ -398,23 +395,6 @@ inline void FlowOf(V x, V y, V iz, const float* vw, V* fx, V* fy) {
   *fx = (-vx + x * vz) * iz + x * y * wx - (1.0f + x * x) * wy + y * wz;
   *fy = (-vy + y * vz) * iz + (1.0f + y * y) * wx - x * y * wy - x * wz;
 }
-/// sqrtps on each 128-bit half (IEEE sqrt per lane; VEX-encoded inside AVX2 code).
-template <class F>
-__attribute__((always_inline)) inline F SqrtN(F x) {
-  if constexpr (sizeof(F) == 16) {
-    return __builtin_ia32_sqrtps(x);
-  } else {
-    const v4f lo = __builtin_ia32_sqrtps(__builtin_shufflevector(x, x, 0, 1, 2, 3));
-    const v4f hi = __builtin_ia32_sqrtps(__builtin_shufflevector(x, x, 4, 5, 6, 7));
-    return __builtin_shufflevector(lo, hi, 0, 1, 2, 3, 4, 5, 6, 7);
-  }
-}
-template <class F>
-__attribute__((always_inline)) inline F LoadN(const float* p) {
-  F v;
-  std::memcpy(&v, p, sizeof(F));
-  return v;
-}
 }  // namespace
 
 float EventSimulator::Impl::Flows(Cam& c, bool next_slot) const {
@@ -464,7 +444,7 @@ __attribute__((always_inline)) inline float EventSimulator::Impl::FlowsLanes(Cam
   }
   const float iz_near = static_cast<float>(1.0 / z_near);
   float* fout = c.soa_f.data();
-  // One tile, any position (the reference; rows narrower than four tiles).
+  // One tile, any position (the reference; rows narrower than a group of N tiles).
   auto one = [&](int tx, int ty) {
     const std::size_t t = static_cast<std::size_t>(ty * nx + tx);
     const TileState& ts = c.tiles[t];
@@ -502,8 +482,7 @@ __attribute__((always_inline)) inline float EventSimulator::Impl::FlowsLanes(Cam
   // the same order as `one`: a neighbour beyond the image border takes the tile's own centre flow
   // at the scene's nearest depth. Groups may overlap (a tile computed twice gets the same value).
   const F iz_near_n = F{} + iz_near;
-  I iota;
-  for (int j = 0; j < N; ++j) iota[j] = j;
+  const I iota = Iota<I>();
   auto group = [&](int tx, int ty) __attribute__((always_inline)) {
     const std::size_t t = static_cast<std::size_t>(ty * nx + tx);
     F iz = LoadN<F>(siz + pad(tx, ty));
@@ -673,8 +652,7 @@ __attribute__((always_inline)) inline void EventSimulator::Impl::RenderTileLanes
   // Every lane computes exactly what the scalar ray cast and Texture::Sample compute.
   const F zclip = F{} + kZClip;
   const F big = F{} + 1e30f;
-  I iota;
-  for (int j = 0; j < N; ++j) iota[j] = j;
+  const I iota = Iota<I>();
   F zmin4 = big, lod_min4 = F{} + min_lod;
   I alias4 = {};
   // Explicit alignment: outside AVX2 code GCC aligns a 32-byte vector type to 16 bytes only, so the

@@ -14,6 +14,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "the_sean/events/sim/lanes.hpp"
 #include "the_sean/events/sim/scene.hpp"
 #include "the_sean/events/sim/spline.hpp"
 #include "the_sean/geometry/camera.hpp"
@@ -157,8 +158,6 @@ void TileCandidates(const std::vector<CameraPlane<Real>>& planes, const Real* bo
   if constexpr (std::is_same<Real, float>::value) {
     // Four lanes per plane: for a float b and a double x, b < x exactly when b < Up(x) (the
     // smallest float >= x), and b > x exactly when b > Down(x) (the largest float <= x).
-    using v4f = float __attribute__((vector_size(16)));
-    using v4i = int32_t __attribute__((vector_size(16)));
     auto up = [](double x) {
       float f = static_cast<float>(x);
       return static_cast<double>(f) < x ? std::nextafter(f, HUGE_VALF) : f;
@@ -170,12 +169,12 @@ void TileCandidates(const std::vector<CameraPlane<Real>>& planes, const Real* bo
     const float inf = HUGE_VALF;
     const v4f hi = {down(x1), inf, down(y1), inf};   // bx0 > x1 or by0 > y1: outside
     const v4f lo = {-inf, up(x0), -inf, up(y0)};     // bx1 < x0 or by1 < y0: outside
-    // Outside-bits of plane i: one movmskps of its four comparisons; four planes per round.
+    // Outside-bits of plane k: one LaneBits of its four comparisons; four planes per round.
     auto outside_bits = [&](std::size_t k) {
       v4f b;
       std::memcpy(&b, boxes + 4 * k, 16);
       const v4i outside = (b > hi) | (b < lo);
-      return __builtin_ia32_movmskps(reinterpret_cast<v4f>(outside));
+      return LaneBits(outside);
     };
     for (; i + 4 <= n; i += 4) {
       const int m = outside_bits(i) | outside_bits(i + 1) << 4 | outside_bits(i + 2) << 8 | outside_bits(i + 3) << 12;

@@ -26,54 +26,12 @@
 #include <vector>
 
 #include "the_sean/events/sim/huge_page_allocator.hpp"
+#include "the_sean/events/sim/lanes.hpp"
 #include "the_sean/util/config.hpp"
 
 namespace the_sean {
 
 class ThreadPool;
-
-/// Four-lane vectors (GCC/Clang vector extensions; SSE2 on x86-64, element-wise IEEE operations, so
-/// a lane computes exactly what the scalar code computes).
-using v4f = float __attribute__((vector_size(16)));
-using v4i = int32_t __attribute__((vector_size(16)));
-/// Eight-lane vectors, used only inside functions compiled with target("avx2") (no FMA: the same
-/// element-wise IEEE operations as the four-lane code).
-using v8f = float __attribute__((vector_size(32)));
-using v8i = int32_t __attribute__((vector_size(32)));
-/// Lane types of the render kernel by lane count.
-template <int N>
-struct Lanes;
-template <>
-struct Lanes<4> {
-  using F = v4f;
-  using I = v4i;
-};
-template <>
-struct Lanes<8> {
-  using F = v8f;
-  using I = v8i;
-};
-
-/// Sign bits of the lanes of a comparison mask (lane j true = bit j): movmskps per 128-bit half.
-template <class I>
-__attribute__((always_inline)) inline int LaneBits(I m) {
-  if constexpr (sizeof(I) == 16) {
-    return __builtin_ia32_movmskps(reinterpret_cast<v4f>(m));
-  } else {
-    const v4i lo = __builtin_shufflevector(m, m, 0, 1, 2, 3), hi = __builtin_shufflevector(m, m, 4, 5, 6, 7);
-    return __builtin_ia32_movmskps(reinterpret_cast<v4f>(lo)) |
-           (__builtin_ia32_movmskps(reinterpret_cast<v4f>(hi)) << 4);
-  }
-}
-/// Some / every lane of a comparison mask (-1 or 0 per lane) true.
-template <class I>
-__attribute__((always_inline)) inline bool AnyLane(I m) {
-  return LaneBits(m) != 0;
-}
-template <class I>
-__attribute__((always_inline)) inline bool AllLanes(I m) {
-  return LaneBits(m) == (1 << (sizeof(I) / 4)) - 1;
-}
 
 struct TextureOptions {
   static constexpr bool kIsOptions = true;
