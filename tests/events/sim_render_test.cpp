@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "events/sim_test_util.hpp"
 #include "testing/test_utils.hpp"
@@ -152,16 +153,83 @@ TEST(TileCandidates, CompactBoxesAndPrecomputedSpheresGiveTheSameCulling) {
       }
       ++exact_edges;
     }
-    std::vector<int32_t> a, b;
+    std::vector<int32_t> a, b, c, d;
+    // Binned over the modified grid (bins of 1, 2 and 3 tiles), in by-depth and in scene order
+    // (whose candidate lists SortCandidates puts nearest first).
+    std::vector<CameraPlane<float>> scene_order;
+    CameraPlanes<float>(scene, T, 1e-3, rays.x_min, rays.x_max, rays.y_min, rays.y_max, &scene_order, &spheres,
+                        PlaneOrder::kScene);
+    ASSERT_EQ(scene_order.size(), ref.size());
+    std::vector<float> scene_boxes, scene_zmin;
+    for (const auto& p : scene_order) {
+      scene_boxes.insert(scene_boxes.end(), {p.bx0, p.bx1, p.by0, p.by1});
+      scene_zmin.push_back(p.zmin);
+    }
+    PlaneBins bins[3], scene_bins;
+    for (int k = 0; k < 3; ++k) {
+      bins[k].Init(g, k + 1);
+      bins[k].Build(boxes.data(), ref.size());
+    }
+    scene_bins.Init(g, 2);
+    scene_bins.Build(scene_boxes.data(), scene_order.size());
     for (int t = 0; t < static_cast<int>(g.size()); ++t) {
       TileCandidates(ref, g, t, &a);
       TileCandidates(ref, boxes.data(), g, t, &b);
       ASSERT_EQ(a, b) << "frame " << f << " tile " << t;
+      for (int k = 0; k < 3; ++k) {
+        TileCandidates(ref, boxes.data(), bins[k], g, t, &c);
+        ASSERT_EQ(a, c) << "frame " << f << " tile " << t << " bins of " << k + 1 << " tiles";
+      }
+      TileCandidates(scene_order, scene_boxes.data(), scene_bins, g, t, &d);
+      SortCandidates(scene_zmin.data(), d.data(), static_cast<int>(d.size()));
+      ASSERT_EQ(a.size(), d.size()) << "frame " << f << " tile " << t;
+      for (std::size_t i = 0; i < a.size(); ++i) ASSERT_EQ(ref[a[i]].plane, scene_order[d[i]].plane) << "tile " << t;
       tested += !a.empty();
     }
   }
   EXPECT_GT(exact_edges, 100);
   EXPECT_GT(tested, 100);
+}
+
+TEST(PlaneBins, ATileVisitsOnlyThePlanesOfItsBinsAndEveryPlaneItsBoxMeets) {
+  // Analytic boxes on a 8 x 6 grid of unit tiles (tile (i, j) = [i, i+1] x [j, j+1]), bins of 2 x 2
+  // tiles: a small box inside tile (1, 1) is visited by the tiles of bin (0, 0) only; a box over
+  // the whole grid and a box with a NaN corner by every tile; a box on the shared edge x = 2 by the
+  // tiles on both sides.
+  TileGrid g;
+  g.nx = 8;
+  g.ny = 6;
+  for (int j = 0; j < g.ny; ++j) {
+    for (int i = 0; i < g.nx; ++i) {
+      g.bx0.push_back(i);
+      g.bx1.push_back(i + 1);
+      g.by0.push_back(j);
+      g.by1.push_back(j + 1);
+    }
+  }
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const std::vector<float> boxes = {1.2f, 1.8f, 1.2f, 1.8f,  -5.0f, 50.0f, -5.0f, 50.0f,
+                                    nan,  1.0f, 2.0f, 3.0f,  2.0f,  2.0f,  0.5f,  0.5f};
+  PlaneBins bins;
+  bins.Init(g, 2);
+  bins.Build(boxes.data(), 4);
+  EXPECT_EQ(bins.bins_x(), 4);
+  EXPECT_EQ(bins.bins_y(), 3);
+  for (int t = 0; t < static_cast<int>(g.size()); ++t) {
+    std::vector<std::size_t> seen;
+    bins.ForTile(t, [&](std::size_t i) { seen.push_back(i); });
+    const int i = t % g.nx, j = t / g.nx;
+    std::vector<std::size_t> want;
+    // Tile i spans bins floor(i / 2) .. floor((i + 1) / 2) (its right edge i + 1 lies in the next bin
+    // for odd i); the small box is in bin (0, 0), reached by tiles 0-1 in each axis.
+    const int bx_lo = std::min(3, i / 2), bx_hi = std::min(3, (i + 1) / 2);
+    const int by_lo = std::min(2, j / 2);
+    if (bx_lo == 0 && by_lo == 0) want.push_back(0);
+    want.push_back(1);
+    want.push_back(2);
+    if (bx_lo <= 1 && bx_hi >= 1 && by_lo == 0) want.push_back(3);
+    EXPECT_EQ(seen, want) << "tile " << i << "," << j;
+  }
 }
 
 TEST(RayTable, RealCalibrationsReprojectToTheirPixels) {

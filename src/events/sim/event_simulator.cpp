@@ -156,6 +156,10 @@ struct TileState {
   float min_lod = 1e30f;
 };
 
+// Plane bins of 4 x 4 tiles (64 px at 16 px tiles): a street scene has ~1000 planes in view, of
+// which a tile's box meets 2-3.
+constexpr int kTilesPerBin = 4;
+
 // Arrays of a tile's state block (floats, T^2 each).
 enum : int { kSX = 0, kSY, kSFp, kSLeak, kSCp, kSCm, kSLprev, kSRef, kStateArrays };
 
@@ -187,6 +191,8 @@ struct Cam {
   std::vector<CameraPlane<float>> planes;
   std::vector<RenderPlane> rplanes;  // parallel to planes
   std::vector<float> plane_boxes;    // bx0, bx1, by0, by1 of each of planes (TileCandidates)
+  PlaneBins bins;                    // planes' boxes binned over the tiles (TileCandidates)
+  std::vector<float> plane_zmin;     // zmin of each of planes (SortCandidates)
   std::vector<int> hot_pix;
   std::vector<double> hot_rate;
   Vec3 v = Vec3::Zero(), w = Vec3::Zero();  // twist at the step's target time
@@ -288,6 +294,7 @@ EventSimulator::EventSimulator(Scene scene, const std::vector<Texture>* textures
     TSB_ENSURE(np < (1u << (kPixBits - 1)), ConfigError, "sensor of {} pixels exceeds the simulator's limit of {}", np,
                1u << (kPixBits - 1));
     c.grid = TileGrid::Build(c.cam.rays, render.tile_px);
+    c.bins.Init(c.grid, kTilesPerBin);
     c.tile_side = render.tile_px;
     c.tile_px2 = static_cast<std::size_t>(render.tile_px) * render.tile_px;
     c.state.assign(c.grid.size() * kStateArrays * c.tile_px2, 0.0f);
@@ -552,6 +559,9 @@ void EventSimulator::Impl::MakeRenderPlanes(Cam* c) const {
     b[2] = p.by0;
     b[3] = p.by1;
   }
+  c->bins.Build(c->plane_boxes.data(), c->planes.size());
+  c->plane_zmin.resize(c->planes.size());
+  for (std::size_t k = 0; k < c->planes.size(); ++k) c->plane_zmin[k] = c->planes[k].zmin;
   for (std::size_t k = 0; k < c->planes.size(); ++k) {
     const CameraPlane<float>& p = c->planes[k];
     const PlaneLook& l = looks[static_cast<std::size_t>(p.plane)];
@@ -615,7 +625,9 @@ __attribute__((always_inline)) inline void EventSimulator::Impl::RenderTileLanes
   std::vector<uint64_t>& out = tile_out[static_cast<std::size_t>(tile_offset[static_cast<std::size_t>(ci)] + t)];
   out.clear();
   thread_local std::vector<int32_t> cand;
-  TileCandidates(c.planes, c.plane_boxes.data(), c.grid, t, &cand);
+  TileCandidates(c.planes, c.plane_boxes.data(), c.bins, c.grid, t, &cand);
+  // The planes are in scene order: each tile's candidates nearest first, as NearestHit needs.
+  SortCandidates(c.plane_zmin.data(), cand.data(), static_cast<int>(cand.size()));
   const int64_t tau = ts.tau;
   const int64_t span = t_new - tau;
   const double span_d = static_cast<double>(span);
@@ -980,7 +992,7 @@ void EventSimulator::Run(int64_t t0_ns, int64_t t1_ns, const Sink& sink, const P
       Cam& c = m.cams[ci];
       const RayTable& r = c.cam.rays;
       CameraPlanes<float>(m.scene, st.T_world_body * c.cam.T_left_cam, kZClip, r.x_min, r.x_max, r.y_min, r.y_max,
-                          &c.planes, &m.spheres);
+                          &c.planes, &m.spheres, PlaneOrder::kScene);
       m.MakeRenderPlanes(&c);
     });
   };

@@ -91,6 +91,28 @@ TileGrid TileGrid::Build(const RayTable& rays, int tile) {
   return g;
 }
 
+void PlaneBins::Init(const TileGrid& grid, int tiles_per_bin) {
+  TSB_ENSURE(tiles_per_bin >= 1, ConfigError, "plane bins of {} tiles", tiles_per_bin);
+  x_lo_ = y_lo_ = std::numeric_limits<double>::infinity();
+  double x_hi = -x_lo_, y_hi = -y_lo_;
+  for (std::size_t t = 0; t < grid.size(); ++t) {
+    x_lo_ = std::min({x_lo_, grid.bx0[t], grid.bx1[t]});
+    x_hi = std::max({x_hi, grid.bx0[t], grid.bx1[t]});
+    y_lo_ = std::min({y_lo_, grid.by0[t], grid.by1[t]});
+    y_hi = std::max({y_hi, grid.by0[t], grid.by1[t]});
+  }
+  gx_ = std::max(1, (grid.nx + tiles_per_bin - 1) / tiles_per_bin);
+  gy_ = std::max(1, (grid.ny + tiles_per_bin - 1) / tiles_per_bin);
+  TSB_ENSURE(grid.size() > 0 && std::isfinite(x_hi - x_lo_) && std::isfinite(y_hi - y_lo_), DataError,
+             "plane bins need finite tile boxes");
+  sx_ = x_hi > x_lo_ ? gx_ / (x_hi - x_lo_) : 0.0;
+  sy_ = y_hi > y_lo_ ? gy_ / (y_hi - y_lo_) : 0.0;
+  tile_range_.resize(4 * grid.size());
+  for (std::size_t t = 0; t < grid.size(); ++t) Range(grid.bx0[t], grid.bx1[t], grid.by0[t], grid.by1[t], &tile_range_[4 * t]);
+  n_ = words_ = 0;
+  bits_.clear();
+}
+
 namespace {
 inline Vec3 SphereCentre(const ScenePlane& sp) { return sp.origin + 0.5 * (sp.size_u * sp.axis_u + sp.size_v * sp.axis_v); }
 inline double SphereRadius(const ScenePlane& sp) { return 0.5 * std::hypot(sp.size_u, sp.size_v); }
@@ -108,7 +130,8 @@ std::vector<double> PlaneSpheres(const Scene& scene) {
 
 template <typename Real>
 void CameraPlanes(const Scene& scene, const SE3& T_world_cam, double z_clip, double bx0, double bx1, double by0,
-                  double by1, std::vector<CameraPlane<Real>>* out, const std::vector<double>* spheres) {
+                  double by1, std::vector<CameraPlane<Real>>* out, const std::vector<double>* spheres,
+                  PlaneOrder order) {
   TSB_ENSURE(spheres == nullptr || spheres->size() == 4 * scene.planes.size(), ConfigError,
              "plane spheres for {} planes, the scene has {}", spheres->size() / 4, scene.planes.size());
   out->clear();
@@ -167,7 +190,7 @@ void CameraPlanes(const Scene& scene, const SE3& T_world_cam, double z_clip, dou
       zmin = std::min(zmin, poly[i].z());
     }
     if (x1 < bx0 || x0 > bx1 || y1 < by0 || y0 > by1) continue;
-    CameraPlane<Real> p;
+    CameraPlane<Real>& p = out->emplace_back();
     p.nx = static_cast<Real>(n.x());
     p.ny = static_cast<Real>(n.y());
     p.nz = static_cast<Real>(n.z());
@@ -210,7 +233,10 @@ void CameraPlanes(const Scene& scene, const SE3& T_world_cam, double z_clip, dou
     } else {
       p.npoly = 0;
     }
-    out->push_back(p);
+  }
+  if (order == PlaneOrder::kScene) {
+    for (auto& p : *out) PrepareEdges(&p);
+    return;
   }
   // Sorted by (zmin, plane) (a total order, so the same as sorting the planes themselves), through
   // keys: the planes are large.
@@ -230,9 +256,9 @@ void CameraPlanes(const Scene& scene, const SE3& T_world_cam, double z_clip, dou
 }
 
 template void CameraPlanes<float>(const Scene&, const SE3&, double, double, double, double, double,
-                                  std::vector<CameraPlane<float>>*, const std::vector<double>*);
+                                  std::vector<CameraPlane<float>>*, const std::vector<double>*, PlaneOrder);
 template void CameraPlanes<double>(const Scene&, const SE3&, double, double, double, double, double,
-                                   std::vector<CameraPlane<double>>*, const std::vector<double>*);
+                                   std::vector<CameraPlane<double>>*, const std::vector<double>*, PlaneOrder);
 
 namespace {
 constexpr double kZClip = 1e-3;
@@ -323,7 +349,11 @@ SurveyResult SurveyScene(const Scene& scene, const std::vector<SimCamera>& camer
   TSB_ENSURE(t1_ns >= t0_ns && dt_ns > 0 && stride_px >= 1, ConfigError, "invalid survey sampling");
   const int frames = static_cast<int>((t1_ns - t0_ns) / dt_ns) + 1;
   std::vector<TileGrid> grids;
-  for (const auto& c : cameras) grids.push_back(TileGrid::Build(c.rays, 32));
+  std::vector<PlaneBins> bins0(cameras.size());  // bins of 2 x 2 tiles (64 px)
+  for (std::size_t c = 0; c < cameras.size(); ++c) {
+    grids.push_back(TileGrid::Build(cameras[c].rays, 32));
+    bins0[c].Init(grids.back(), 2);
+  }
   struct FrameOut {
     std::vector<double> near;
     LogHist depth{0.01, 1e4, 1200};
@@ -340,17 +370,30 @@ SurveyResult SurveyScene(const Scene& scene, const std::vector<SimCamera>& camer
     o.near.assign(scene.planes.size(), std::numeric_limits<double>::infinity());
     double nohit_worst = 0.0;
     std::vector<CameraPlane<double>> planes;
+    std::vector<double> boxes, zmin;
     std::vector<int32_t> cand;
     for (std::size_t c = 0; c < cameras.size(); ++c) {
       const RayTable& rays = cameras[c].rays;
       const SE3 T = st.T_world_body * cameras[c].T_left_cam;
       Vec3 v, w;
       CameraTwist(st, cameras[c].T_left_cam, &v, &w);
-      CameraPlanes<double>(scene, T, kZClip, rays.x_min, rays.x_max, rays.y_min, rays.y_max, &planes, &spheres);
+      // Scene order, binned; each tile's candidates then nearest first (the same lists as
+      // TileCandidates over by-depth planes).
+      CameraPlanes<double>(scene, T, kZClip, rays.x_min, rays.x_max, rays.y_min, rays.y_max, &planes, &spheres,
+                           PlaneOrder::kScene);
+      boxes.clear();
+      zmin.clear();
+      for (const auto& p : planes) {
+        boxes.insert(boxes.end(), {p.bx0, p.bx1, p.by0, p.by1});
+        zmin.push_back(p.zmin);
+      }
+      PlaneBins bins = bins0[c];
+      bins.Build(boxes.data(), planes.size());
       double nohit = 0, count = 0;
       const TileGrid& g = grids[c];
       for (int tile = 0; tile < static_cast<int>(g.size()); ++tile) {
-        TileCandidates(planes, g, tile, &cand);
+        TileCandidates(planes, boxes.data(), bins, g, tile, &cand);
+        SortCandidates(zmin.data(), cand.data(), static_cast<int>(cand.size()));
         for (int y = g.y_begin(tile); y < g.y_end(tile); ++y) {
           if (y % stride_px != 0) continue;
           for (int x = g.x_begin(tile); x < g.x_end(tile); ++x) {

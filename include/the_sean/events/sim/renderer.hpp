@@ -142,6 +142,33 @@ void TileCandidates(const std::vector<CameraPlane<Real>>& planes, const TileGrid
   }
 }
 
+namespace detail {
+/// The float lane form of the box test: for a float b and a double x, b < x exactly when b < Up(x)
+/// (the smallest float >= x), and b > x exactly when b > Down(x) (the largest float <= x).
+struct FloatBoxTest {
+  v4f hi, lo;
+  FloatBoxTest(double x0, double x1, double y0, double y1) {
+    const float inf = HUGE_VALF;
+    hi = v4f{Down(x1), inf, Down(y1), inf};  // bx0 > x1 or by0 > y1: outside
+    lo = v4f{-inf, Up(x0), -inf, Up(y0)};    // bx1 < x0 or by1 < y0: outside
+  }
+  static float Up(double x) {
+    const float f = static_cast<float>(x);
+    return static_cast<double>(f) < x ? std::nextafter(f, HUGE_VALF) : f;
+  }
+  static float Down(double x) {
+    const float f = static_cast<float>(x);
+    return static_cast<double>(f) > x ? std::nextafter(f, -HUGE_VALF) : f;
+  }
+  /// Outside-bits of the box at b (bx0, bx1, by0, by1): 0 when it overlaps the tile's box.
+  int OutsideBits(const float* b) const {
+    v4f v;
+    std::memcpy(&v, b, 16);
+    return LaneBits((v > hi) | (v < lo));
+  }
+};
+}  // namespace detail
+
 /// TileCandidates() with the planes' boxes also given as a compact array (bx0, bx1, by0, by1 of
 /// plane i at boxes[4 i .. 4 i + 3], as in `planes`): the same result, with the box test reading
 /// 16 bytes per plane instead of a whole CameraPlane.
@@ -156,28 +183,11 @@ void TileCandidates(const std::vector<CameraPlane<Real>>& planes, const Real* bo
   };
   std::size_t i = 0;
   if constexpr (std::is_same<Real, float>::value) {
-    // Four lanes per plane: for a float b and a double x, b < x exactly when b < Up(x) (the
-    // smallest float >= x), and b > x exactly when b > Down(x) (the largest float <= x).
-    auto up = [](double x) {
-      float f = static_cast<float>(x);
-      return static_cast<double>(f) < x ? std::nextafter(f, HUGE_VALF) : f;
-    };
-    auto down = [](double x) {
-      float f = static_cast<float>(x);
-      return static_cast<double>(f) > x ? std::nextafter(f, -HUGE_VALF) : f;
-    };
-    const float inf = HUGE_VALF;
-    const v4f hi = {down(x1), inf, down(y1), inf};   // bx0 > x1 or by0 > y1: outside
-    const v4f lo = {-inf, up(x0), -inf, up(y0)};     // bx1 < x0 or by1 < y0: outside
-    // Outside-bits of plane k: one LaneBits of its four comparisons; four planes per round.
-    auto outside_bits = [&](std::size_t k) {
-      v4f b;
-      std::memcpy(&b, boxes + 4 * k, 16);
-      const v4i outside = (b > hi) | (b < lo);
-      return LaneBits(outside);
-    };
+    const detail::FloatBoxTest box(x0, x1, y0, y1);
+    // Four planes per round.
     for (; i + 4 <= n; i += 4) {
-      const int m = outside_bits(i) | outside_bits(i + 1) << 4 | outside_bits(i + 2) << 8 | outside_bits(i + 3) << 12;
+      const int m = box.OutsideBits(boxes + 4 * i) | box.OutsideBits(boxes + 4 * i + 4) << 4 |
+                    box.OutsideBits(boxes + 4 * i + 8) << 8 | box.OutsideBits(boxes + 4 * i + 12) << 12;
       const int any = m | m >> 1 | m >> 2 | m >> 3;  // bit 4k: plane i + k is outside
       if ((any & 0x1111) == 0x1111) continue;         // the common case: no box overlaps
       for (int k = 0; k < 4; ++k) {
@@ -185,7 +195,7 @@ void TileCandidates(const std::vector<CameraPlane<Real>>& planes, const Real* bo
       }
     }
     for (; i < n; ++i) {
-      if (outside_bits(i) == 0) sat(i);
+      if (box.OutsideBits(boxes + 4 * i) == 0) sat(i);
     }
   }
   for (; i < n; ++i) {
@@ -195,13 +205,133 @@ void TileCandidates(const std::vector<CameraPlane<Real>>& planes, const Real* bo
   }
 }
 
+/// Conservative binning of the planes' projected boxes on a regular grid over the tiles' ray
+/// boxes, so that a tile tests only the planes of the bins its box overlaps.
+///
+/// Contract: bin(x) = clamp(floor((x - x_lo) * gx / (x_hi - x_lo)), 0, gx - 1) is monotone in x
+/// (IEEE subtraction, multiplication by a positive number, floor and clamp are), so if a plane's
+/// box [b0, b1] meets a tile's box [x0, x1] at some x, bin(x) lies in both bin ranges. A plane with a
+/// non-finite box is put in every bin. Hence every plane TileCandidates() keeps for a tile is in one
+/// of the tile's bins, and TileCandidates(planes, boxes, bins, t) — the same tests, in plane order,
+/// over those planes only — returns exactly TileCandidates(planes, boxes, grid, t).
+class PlaneBins {
+ public:
+  /// Bins of about tiles_per_bin x tiles_per_bin tiles over the bounding box of the grid's tiles.
+  void Init(const TileGrid& grid, int tiles_per_bin);
+  /// Bins n planes by their boxes (bx0, bx1, by0, by1 of plane i at boxes[4 i .. 4 i + 3]).
+  template <typename Real>
+  void Build(const Real* boxes, std::size_t n) {
+    n_ = n;
+    words_ = (n + 63) / 64;
+    bits_.assign(static_cast<std::size_t>(gx_) * gy_ * words_, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+      const Real* b = boxes + 4 * i;
+      int r[4];
+      if (std::isfinite(b[0]) && std::isfinite(b[1]) && std::isfinite(b[2]) && std::isfinite(b[3])) {
+        Range(b[0], b[1], b[2], b[3], r);
+      } else {
+        r[0] = 0, r[1] = gx_ - 1, r[2] = 0, r[3] = gy_ - 1;
+      }
+      const uint64_t bit = uint64_t{1} << (i % 64);
+      for (int by = r[2]; by <= r[3]; ++by) {
+        uint64_t* row = bits_.data() + (static_cast<std::size_t>(by) * gx_) * words_ + i / 64;
+        for (int bx = r[0]; bx <= r[1]; ++bx) row[static_cast<std::size_t>(bx) * words_] |= bit;
+      }
+    }
+  }
+  /// Calls f(i) once for every plane i (ascending) of a bin that tile t's box overlaps.
+  template <typename F>
+  void ForTile(int t, F&& f) const {
+    const int* r = tile_range_.data() + 4 * t;
+    const uint64_t* w = bits_.data() + (static_cast<std::size_t>(r[2]) * gx_ + r[0]) * words_;
+    thread_local std::vector<uint64_t> acc;
+    if (r[1] != r[0] || r[3] != r[2]) {  // several bins: their union
+      acc.assign(words_, 0);
+      for (int by = r[2]; by <= r[3]; ++by) {
+        for (int bx = r[0]; bx <= r[1]; ++bx) {
+          const uint64_t* b = bits_.data() + (static_cast<std::size_t>(by) * gx_ + bx) * words_;
+          for (std::size_t k = 0; k < words_; ++k) acc[k] |= b[k];
+        }
+      }
+      w = acc.data();
+    }
+    for (std::size_t k = 0; k < words_; ++k) {
+      for (uint64_t m = w[k]; m != 0; m &= m - 1) f(k * 64 + static_cast<std::size_t>(__builtin_ctzll(m)));
+    }
+  }
+  std::size_t size() const { return n_; }
+  int bins_x() const { return gx_; }
+  int bins_y() const { return gy_; }
+
+ private:
+  int Bin(double v, double lo, double scale, int n) const {
+    const double s = (v - lo) * scale;
+    if (!(s > 0.0)) return 0;
+    if (s >= static_cast<double>(n - 1)) return n - 1;
+    return static_cast<int>(s);
+  }
+  void Range(double bx0, double bx1, double by0, double by1, int* r) const {
+    const int a = Bin(bx0, x_lo_, sx_, gx_), b = Bin(bx1, x_lo_, sx_, gx_);
+    const int c = Bin(by0, y_lo_, sy_, gy_), d = Bin(by1, y_lo_, sy_, gy_);
+    r[0] = std::min(a, b), r[1] = std::max(a, b), r[2] = std::min(c, d), r[3] = std::max(c, d);
+  }
+  int gx_ = 1, gy_ = 1;
+  double x_lo_ = 0, y_lo_ = 0, sx_ = 0, sy_ = 0;  // bins per unit of x and y
+  std::vector<int> tile_range_;                   // per tile: bin x range, bin y range (inclusive)
+  std::size_t n_ = 0, words_ = 0;
+  std::vector<uint64_t> bits_;  // per bin (row-major), words_ words: bit i = plane i
+};
+
+/// TileCandidates(planes, boxes, grid, t, out) over the planes of tile t's bins only (same result).
+template <typename Real>
+void TileCandidates(const std::vector<CameraPlane<Real>>& planes, const Real* boxes, const PlaneBins& bins,
+                    const TileGrid& grid, int t, std::vector<int32_t>* out) {
+  out->clear();
+  const double x0 = grid.bx0[t], x1 = grid.bx1[t], y0 = grid.by0[t], y1 = grid.by1[t];
+  auto sat = [&](std::size_t i) {
+    if (!EdgeSeparates(planes[i], x0, x1, y0, y1)) out->push_back(static_cast<int32_t>(i));
+  };
+  if constexpr (std::is_same<Real, float>::value) {
+    const detail::FloatBoxTest box(x0, x1, y0, y1);
+    bins.ForTile(t, [&](std::size_t i) {
+      if (box.OutsideBits(boxes + 4 * i) == 0) sat(i);
+    });
+  } else {
+    bins.ForTile(t, [&](std::size_t i) {
+      const Real* b = boxes + 4 * i;
+      if (b[1] < x0 || b[0] > x1 || b[3] < y0 || b[2] > y1) return;
+      sat(i);
+    });
+  }
+}
+
+/// Order of CameraPlanes' output: by (zmin, plane) (nearest first, what NearestHit needs of a
+/// candidate list), or by plane index (the scene's order; a caller then orders each candidate list,
+/// SortCandidates).
+enum class PlaneOrder { kByDepth, kScene };
+
 /// Planes visible from T_world_cam (in front of z = z_clip, projection overlapping the given
-/// ray box), sorted by zmin (nearest first).
+/// ray box), in `order`.
 /// `spheres` (optional, from PlaneSpheres(scene)) holds each plane's bounding sphere for the
 /// cull, precomputed: the same values as computed inside.
 template <typename Real>
 void CameraPlanes(const Scene& scene, const SE3& T_world_cam, double z_clip, double bx0, double bx1, double by0,
-                  double by1, std::vector<CameraPlane<Real>>* out, const std::vector<double>* spheres = nullptr);
+                  double by1, std::vector<CameraPlane<Real>>* out, const std::vector<double>* spheres = nullptr,
+                  PlaneOrder order = PlaneOrder::kByDepth);
+
+/// Orders candidate positions into scene-ordered planes (PlaneOrder::kScene; the positions
+/// ascending, as TileCandidates returns them) by (zmin, plane): the order the candidates of
+/// by-depth planes have. Insertion sort, stable on ascending positions, i.e. ascending plane index.
+template <typename Real>
+inline void SortCandidates(const Real* zmin, int32_t* cand, int n) {
+  for (int i = 1; i < n; ++i) {
+    const int32_t c = cand[i];
+    const Real z = zmin[c];
+    int j = i;
+    for (; j > 0 && z < zmin[cand[j - 1]]; --j) cand[j] = cand[j - 1];
+    cand[j] = c;
+  }
+}
 
 /// Bounding sphere of every plane (centre x, y, z and radius at 4 k .. 4 k + 3) for CameraPlanes.
 std::vector<double> PlaneSpheres(const Scene& scene);
