@@ -191,6 +191,54 @@ TEST(TileCandidates, CompactBoxesAndPrecomputedSpheresGiveTheSameCulling) {
   EXPECT_GT(tested, 100);
 }
 
+TEST(TileMask, PreCulledPlanesGiveTheMarkedTilesTheSameCandidates) {
+  // CameraPlanes with a mask of some tiles leaves out planes (here: most of a row of small planes
+  // receding along the view, as a street's facades do) while every marked tile keeps exactly the
+  // candidate planes, in the same order, that it has with all planes.
+  const RayTable rays = RayTable::Pinhole(160, 120, 100.0, 100.0, 79.5, 59.5);
+  Rng rng(11);
+  Scene scene;
+  for (int k = 0; k < 200; ++k) {
+    const Vec3 o(rng.Uniform(-6.0, 6.0), rng.Uniform(-4.0, 4.0), rng.Uniform(1.0, 60.0));
+    const double a = rng.Uniform(0.0, 6.283185307179586);
+    const Vec3 u(std::cos(a), std::sin(a), rng.Uniform(-0.5, 0.5));
+    const Vec3 w = u.cross(Vec3(rng.Uniform(-1.0, 1.0), rng.Uniform(-1.0, 1.0), 1.0)).normalized();
+    scene.planes.push_back(MakeRect(o, u.normalized(), w, rng.Uniform(0.05, 1.5), rng.Uniform(0.05, 1.5), 0, "p"));
+  }
+  const std::vector<double> spheres = PlaneSpheres(scene);
+  const TileGrid grid = TileGrid::Build(rays, 16);
+  TileMask mask;
+  mask.Init(grid);
+  int dropped = 0, compared = 0;
+  for (int f = 0; f < 20; ++f) {
+    const SE3 T = MakeSE3(Mat3(Eigen::AngleAxisd(0.03 * f, Vec3(0.1, 1.0, 0.2).normalized())), Vec3(0.2 * f, 0.0, -0.3 * f));
+    std::vector<char> marked(grid.size());
+    for (auto& m : marked) m = rng.Uniform(0.0, 1.0) < 0.2;
+    mask.Mark(static_cast<int>(grid.size()), [&](int t) { return marked[static_cast<std::size_t>(t)] != 0; });
+    std::vector<CameraPlane<float>> all, some;
+    CameraPlanes<float>(scene, T, 1e-3, rays.x_min, rays.x_max, rays.y_min, rays.y_max, &all, &spheres, PlaneOrder::kScene);
+    CameraPlanes<float>(scene, T, 1e-3, rays.x_min, rays.x_max, rays.y_min, rays.y_max, &some, &spheres, PlaneOrder::kScene,
+                        &mask);
+    dropped += static_cast<int>(all.size() - some.size());
+    auto lists = [&](const std::vector<CameraPlane<float>>& planes, int t) {
+      std::vector<float> boxes;
+      for (const auto& p : planes) boxes.insert(boxes.end(), {p.bx0, p.bx1, p.by0, p.by1});
+      std::vector<int32_t> cand;
+      TileCandidates(planes, boxes.data(), grid, t, &cand);
+      std::vector<int32_t> ids;
+      for (int32_t c : cand) ids.push_back(planes[static_cast<std::size_t>(c)].plane);
+      return ids;
+    };
+    for (int t = 0; t < static_cast<int>(grid.size()); ++t) {
+      if (!marked[static_cast<std::size_t>(t)]) continue;
+      ASSERT_EQ(lists(all, t), lists(some, t)) << "frame " << f << " tile " << t;
+      compared += !lists(all, t).empty();
+    }
+  }
+  EXPECT_GT(dropped, 200);  // the pre-cull is not vacuous
+  EXPECT_GT(compared, 50);
+}
+
 TEST(PlaneBins, ATileVisitsOnlyThePlanesOfItsBinsAndEveryPlaneItsBoxMeets) {
   // Analytic boxes on a 8 x 6 grid of unit tiles (tile (i, j) = [i, i+1] x [j, j+1]), bins of 2 x 2
   // tiles: a small box inside tile (1, 1) is visited by the tiles of bin (0, 0) only; a box over

@@ -192,6 +192,7 @@ struct Cam {
   std::vector<RenderPlane> rplanes;  // parallel to planes
   std::vector<float> plane_boxes;    // bx0, bx1, by0, by1 of each of planes (TileCandidates)
   PlaneBins bins;                    // planes' boxes binned over the tiles (TileCandidates)
+  TileMask mask;                     // the tiles rendered this step (CameraPlanes' pre-cull)
   std::vector<float> plane_zmin;     // zmin of each of planes (SortCandidates)
   std::vector<int> hot_pix;
   std::vector<double> hot_rate;
@@ -295,6 +296,7 @@ EventSimulator::EventSimulator(Scene scene, const std::vector<Texture>* textures
                1u << (kPixBits - 1));
     c.grid = TileGrid::Build(c.cam.rays, render.tile_px);
     c.bins.Init(c.grid, kTilesPerBin);
+    c.mask.Init(c.grid);
     c.tile_side = render.tile_px;
     c.tile_px2 = static_cast<std::size_t>(render.tile_px) * render.tile_px;
     c.state.assign(c.grid.size() * kStateArrays * c.tile_px2, 0.0f);
@@ -984,15 +986,18 @@ void EventSimulator::Run(int64_t t0_ns, int64_t t1_ns, const Sink& sink, const P
   const double margin = m.render.per_tile_schedule ? m.render.schedule_margin : 1.0;
   const double step_fraction = m.render.per_tile_schedule ? m.render.step_fraction : 1.0;
 
-  auto set_pose = [&](int64_t t, bool planes) {
+  // planes: also the planes in view, for every tile or (only_rendered) for the tiles with
+  // TileState::render (CameraPlanes' pre-cull; the candidate lists of those tiles are unchanged).
+  auto set_pose = [&](int64_t t, bool planes, bool only_rendered = false) {
     const SplineState st = m.spline.Evaluate(t);
     for (auto& c : m.cams) CameraTwist(st, c.cam.T_left_cam, &c.v, &c.w);
     if (!planes) return;
     m.pool.ParallelFor(m.cams.size(), [&](std::size_t ci) {
       Cam& c = m.cams[ci];
       const RayTable& r = c.cam.rays;
+      if (only_rendered) c.mask.Mark(static_cast<int>(c.tiles.size()), [&](int k) { return c.tiles[static_cast<std::size_t>(k)].render; });
       CameraPlanes<float>(m.scene, st.T_world_body * c.cam.T_left_cam, kZClip, r.x_min, r.x_max, r.y_min, r.y_max,
-                          &c.planes, &m.spheres, PlaneOrder::kScene);
+                          &c.planes, &m.spheres, PlaneOrder::kScene, only_rendered ? &c.mask : nullptr);
       m.MakeRenderPlanes(&c);
     });
   };
@@ -1076,7 +1081,7 @@ void EventSimulator::Run(int64_t t0_ns, int64_t t1_ns, const Sink& sink, const P
       }
     }
     if (!m.work.empty()) {
-      set_pose(t_next, true);
+      set_pose(t_next, true, true);
       render_work(t_next, true);
     }
     // Rendered tiles: new depth, so refresh the flow bounds (the neighbours' too).

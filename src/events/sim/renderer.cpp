@@ -91,8 +91,8 @@ TileGrid TileGrid::Build(const RayTable& rays, int tile) {
   return g;
 }
 
-void PlaneBins::Init(const TileGrid& grid, int tiles_per_bin) {
-  TSB_ENSURE(tiles_per_bin >= 1, ConfigError, "plane bins of {} tiles", tiles_per_bin);
+void BinGrid::Init(const TileGrid& grid, int tiles_per_bin) {
+  TSB_ENSURE(tiles_per_bin >= 1, ConfigError, "bins of {} tiles", tiles_per_bin);
   x_lo_ = y_lo_ = std::numeric_limits<double>::infinity();
   double x_hi = -x_lo_, y_hi = -y_lo_;
   for (std::size_t t = 0; t < grid.size(); ++t) {
@@ -104,13 +104,11 @@ void PlaneBins::Init(const TileGrid& grid, int tiles_per_bin) {
   gx_ = std::max(1, (grid.nx + tiles_per_bin - 1) / tiles_per_bin);
   gy_ = std::max(1, (grid.ny + tiles_per_bin - 1) / tiles_per_bin);
   TSB_ENSURE(grid.size() > 0 && std::isfinite(x_hi - x_lo_) && std::isfinite(y_hi - y_lo_), DataError,
-             "plane bins need finite tile boxes");
+             "bins need finite tile boxes");
   sx_ = x_hi > x_lo_ ? gx_ / (x_hi - x_lo_) : 0.0;
   sy_ = y_hi > y_lo_ ? gy_ / (y_hi - y_lo_) : 0.0;
   tile_range_.resize(4 * grid.size());
   for (std::size_t t = 0; t < grid.size(); ++t) Range(grid.bx0[t], grid.bx1[t], grid.by0[t], grid.by1[t], &tile_range_[4 * t]);
-  n_ = words_ = 0;
-  bits_.clear();
 }
 
 namespace {
@@ -131,7 +129,7 @@ std::vector<double> PlaneSpheres(const Scene& scene) {
 template <typename Real>
 void CameraPlanes(const Scene& scene, const SE3& T_world_cam, double z_clip, double bx0, double bx1, double by0,
                   double by1, std::vector<CameraPlane<Real>>* out, const std::vector<double>* spheres,
-                  PlaneOrder order) {
+                  PlaneOrder order, const TileMask* mask) {
   TSB_ENSURE(spheres == nullptr || spheres->size() == 4 * scene.planes.size(), ConfigError,
              "plane spheres for {} planes, the scene has {}", spheres->size() / 4, scene.planes.size());
   out->clear();
@@ -159,11 +157,31 @@ void CameraPlanes(const Scene& scene, const SE3& T_world_cam, double z_clip, dou
       // Outside the cone (angle to the axis > max ray angle + the sphere's angular radius):
       // distance from the cone's surface = along sin - across cos (negative inside).
       if (across * cos_max - along * sin_max > radius) continue;
+      if (mask != nullptr) {
+        // The sphere in camera axes: every point has z in [cz - r, cz + r] and x in [cx - r, cx + r]
+        // (likewise y), so with cz - r > z_clip its projection x / z lies between the corner ratios
+        // (x / z is monotone in x and in z). Padded by far more than the float box's 1e-5 and the
+        // rounding of the corners, the box contains the plane's box: a plane outside every marked
+        // bin cannot meet a marked tile.
+        const Vec3 cc = Rcw * centre;
+        const double z0 = cc.z() - radius, z1 = cc.z() + radius;
+        if (z0 > std::max(z_clip, 1e-3 * radius)) {
+          const double xa = cc.x() - radius, xb = cc.x() + radius, ya = cc.y() - radius, yb = cc.y() + radius;
+          const double pad = 1e-4;
+          const double mx0 = std::min(xa / z0, xa / z1), mx1 = std::max(xb / z0, xb / z1);
+          const double my0 = std::min(ya / z0, ya / z1), my1 = std::max(yb / z0, yb / z1);
+          const double px = pad * (1.0 + std::max(std::abs(mx0), std::abs(mx1)));
+          const double py = pad * (1.0 + std::max(std::abs(my0), std::abs(my1)));
+          if (!mask->Any(mx0 - px, mx1 + px, my0 - py, my1 + py)) continue;
+        }
+      }
     }
     const Vec3 o = Rcw * (sp.origin - c);
     const Vec3 eu = Rcw * sp.axis_u, ev = Rcw * sp.axis_v;
     const Vec3 n = eu.cross(ev);
-    const double d = n.dot(o);
+    // n . o summed as Eigen's 2-lane dot does, (x + y) + z, but from scalars: n is built in scalars,
+    // and its packet reload after the stores stalled store forwarding.
+    const double d = (n.x() * o.x() + n.y() * o.y()) + n.z() * o.z();
     if (std::abs(d) < 1e-9) continue;  // the camera lies in the plane: no ray hits it
     // Clip the rectangle against z >= z_clip (Sutherland-Hodgman, one plane).
     const Vec3 corners[4] = {o, o + sp.size_u * eu, o + sp.size_u * eu + sp.size_v * ev, o + sp.size_v * ev};
@@ -181,8 +199,11 @@ void CameraPlanes(const Scene& scene, const SE3& T_world_cam, double z_clip, dou
     }
     if (np < 3) continue;
     double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300, zmin = 1e300;
+    double qx[8], qy[8];  // the projected polygon
     for (int i = 0; i < np; ++i) {
       const double px = poly[i].x() / poly[i].z(), py = poly[i].y() / poly[i].z();
+      qx[i] = px;
+      qy[i] = py;
       x0 = std::min(x0, px);
       x1 = std::max(x1, px);
       y0 = std::min(y0, py);
@@ -216,12 +237,10 @@ void CameraPlanes(const Scene& scene, const SE3& T_world_cam, double z_clip, dou
     // Projected polygon, counter-clockwise (TileCandidates tests its edges with an outward
     // margin; moving vertices instead is wrong for clipped polygons with far-away vertices).
     double area = 0.0;
-    double qx[8], qy[8];
     for (int i = 0; i < np; ++i) {
-      qx[i] = poly[i].x() / poly[i].z();
-      qy[i] = poly[i].y() / poly[i].z();
+      const int j = i + 1 == np ? 0 : i + 1;
+      area += qx[i] * qy[j] - qx[j] * qy[i];
     }
-    for (int i = 0; i < np; ++i) area += qx[i] * qy[(i + 1) % np] - qx[(i + 1) % np] * qy[i];
     const double span = std::max(x1 - x0, y1 - y0);
     if (std::abs(area) > 1e-6 * span * span && np <= 8) {
       for (int i = 0; i < np; ++i) {
@@ -256,9 +275,11 @@ void CameraPlanes(const Scene& scene, const SE3& T_world_cam, double z_clip, dou
 }
 
 template void CameraPlanes<float>(const Scene&, const SE3&, double, double, double, double, double,
-                                  std::vector<CameraPlane<float>>*, const std::vector<double>*, PlaneOrder);
+                                  std::vector<CameraPlane<float>>*, const std::vector<double>*, PlaneOrder,
+                                  const TileMask*);
 template void CameraPlanes<double>(const Scene&, const SE3&, double, double, double, double, double,
-                                   std::vector<CameraPlane<double>>*, const std::vector<double>*, PlaneOrder);
+                                   std::vector<CameraPlane<double>>*, const std::vector<double>*, PlaneOrder,
+                                   const TileMask*);
 
 namespace {
 constexpr double kZClip = 1e-3;

@@ -205,36 +205,69 @@ void TileCandidates(const std::vector<CameraPlane<Real>>& planes, const Real* bo
   }
 }
 
-/// Conservative binning of the planes' projected boxes on a regular grid over the tiles' ray
-/// boxes, so that a tile tests only the planes of the bins its box overlaps.
+/// A regular grid of bins over the bounding box of a tile grid's ray boxes (z = 1 plane).
 ///
-/// Contract: bin(x) = clamp(floor((x - x_lo) * gx / (x_hi - x_lo)), 0, gx - 1) is monotone in x
-/// (IEEE subtraction, multiplication by a positive number, floor and clamp are), so if a plane's
-/// box [b0, b1] meets a tile's box [x0, x1] at some x, bin(x) lies in both bin ranges. A plane with a
-/// non-finite box is put in every bin. Hence every plane TileCandidates() keeps for a tile is in one
-/// of the tile's bins, and TileCandidates(planes, boxes, bins, t) — the same tests, in plane order,
-/// over those planes only — returns exactly TileCandidates(planes, boxes, grid, t).
+/// Contract: Bin(x) = clamp(floor((x - x_lo) * gx / (x_hi - x_lo)), 0, gx - 1) is monotone in x
+/// (IEEE subtraction, multiplication by a positive number, floor and clamp are), so if two boxes
+/// meet at some x, Bin(x) lies in both boxes' bin ranges (and the same in y).
+class BinGrid {
+ public:
+  /// Bins of about tiles_per_bin x tiles_per_bin tiles.
+  void Init(const TileGrid& grid, int tiles_per_bin);
+  int bins_x() const { return gx_; }
+  int bins_y() const { return gy_; }
+  /// Inclusive bin ranges of the box [bx0, bx1] x [by0, by1] (finite): r = {x lo, x hi, y lo, y hi}.
+  void Range(double bx0, double bx1, double by0, double by1, int* r) const {
+    const int a = Bin(bx0, x_lo_, sx_, gx_), b = Bin(bx1, x_lo_, sx_, gx_);
+    const int c = Bin(by0, y_lo_, sy_, gy_), d = Bin(by1, y_lo_, sy_, gy_);
+    r[0] = std::min(a, b), r[1] = std::max(a, b), r[2] = std::min(c, d), r[3] = std::max(c, d);
+  }
+  /// Bin range of tile t (its ray box).
+  const int* TileRange(int t) const { return tile_range_.data() + 4 * t; }
+
+ private:
+  static int Bin(double v, double lo, double scale, int n) {
+    const double s = (v - lo) * scale;
+    if (!(s > 0.0)) return 0;
+    if (s >= static_cast<double>(n - 1)) return n - 1;
+    return static_cast<int>(s);
+  }
+  int gx_ = 1, gy_ = 1;
+  double x_lo_ = 0, y_lo_ = 0, sx_ = 0, sy_ = 0;  // bins per unit of x and y
+  std::vector<int> tile_range_;                   // per tile: bin x range, bin y range (inclusive)
+};
+
+/// Conservative binning of the planes' projected boxes over a BinGrid, so that a tile tests only
+/// the planes of the bins its box overlaps. A plane with a non-finite box is put in every bin. By
+/// BinGrid's contract every plane TileCandidates() keeps for a tile is in one of the tile's bins,
+/// and TileCandidates(planes, boxes, bins, grid, t) — the same tests, in plane order, over those
+/// planes only — returns exactly TileCandidates(planes, boxes, grid, t).
 class PlaneBins {
  public:
   /// Bins of about tiles_per_bin x tiles_per_bin tiles over the bounding box of the grid's tiles.
-  void Init(const TileGrid& grid, int tiles_per_bin);
+  void Init(const TileGrid& grid, int tiles_per_bin) {
+    geo_.Init(grid, tiles_per_bin);
+    n_ = words_ = 0;
+    bits_.clear();
+  }
   /// Bins n planes by their boxes (bx0, bx1, by0, by1 of plane i at boxes[4 i .. 4 i + 3]).
   template <typename Real>
   void Build(const Real* boxes, std::size_t n) {
+    const int gx = geo_.bins_x(), gy = geo_.bins_y();
     n_ = n;
     words_ = (n + 63) / 64;
-    bits_.assign(static_cast<std::size_t>(gx_) * gy_ * words_, 0);
+    bits_.assign(static_cast<std::size_t>(gx) * gy * words_, 0);
     for (std::size_t i = 0; i < n; ++i) {
       const Real* b = boxes + 4 * i;
       int r[4];
       if (std::isfinite(b[0]) && std::isfinite(b[1]) && std::isfinite(b[2]) && std::isfinite(b[3])) {
-        Range(b[0], b[1], b[2], b[3], r);
+        geo_.Range(b[0], b[1], b[2], b[3], r);
       } else {
-        r[0] = 0, r[1] = gx_ - 1, r[2] = 0, r[3] = gy_ - 1;
+        r[0] = 0, r[1] = gx - 1, r[2] = 0, r[3] = gy - 1;
       }
       const uint64_t bit = uint64_t{1} << (i % 64);
       for (int by = r[2]; by <= r[3]; ++by) {
-        uint64_t* row = bits_.data() + (static_cast<std::size_t>(by) * gx_) * words_ + i / 64;
+        uint64_t* row = bits_.data() + (static_cast<std::size_t>(by) * gx) * words_ + i / 64;
         for (int bx = r[0]; bx <= r[1]; ++bx) row[static_cast<std::size_t>(bx) * words_] |= bit;
       }
     }
@@ -242,14 +275,15 @@ class PlaneBins {
   /// Calls f(i) once for every plane i (ascending) of a bin that tile t's box overlaps.
   template <typename F>
   void ForTile(int t, F&& f) const {
-    const int* r = tile_range_.data() + 4 * t;
-    const uint64_t* w = bits_.data() + (static_cast<std::size_t>(r[2]) * gx_ + r[0]) * words_;
+    const int* r = geo_.TileRange(t);
+    const std::size_t gx = static_cast<std::size_t>(geo_.bins_x());
+    const uint64_t* w = bits_.data() + (static_cast<std::size_t>(r[2]) * gx + r[0]) * words_;
     thread_local std::vector<uint64_t> acc;
     if (r[1] != r[0] || r[3] != r[2]) {  // several bins: their union
       acc.assign(words_, 0);
       for (int by = r[2]; by <= r[3]; ++by) {
         for (int bx = r[0]; bx <= r[1]; ++bx) {
-          const uint64_t* b = bits_.data() + (static_cast<std::size_t>(by) * gx_ + bx) * words_;
+          const uint64_t* b = bits_.data() + (static_cast<std::size_t>(by) * gx + bx) * words_;
           for (std::size_t k = 0; k < words_; ++k) acc[k] |= b[k];
         }
       }
@@ -260,26 +294,56 @@ class PlaneBins {
     }
   }
   std::size_t size() const { return n_; }
-  int bins_x() const { return gx_; }
-  int bins_y() const { return gy_; }
+  int bins_x() const { return geo_.bins_x(); }
+  int bins_y() const { return geo_.bins_y(); }
 
  private:
-  int Bin(double v, double lo, double scale, int n) const {
-    const double s = (v - lo) * scale;
-    if (!(s > 0.0)) return 0;
-    if (s >= static_cast<double>(n - 1)) return n - 1;
-    return static_cast<int>(s);
-  }
-  void Range(double bx0, double bx1, double by0, double by1, int* r) const {
-    const int a = Bin(bx0, x_lo_, sx_, gx_), b = Bin(bx1, x_lo_, sx_, gx_);
-    const int c = Bin(by0, y_lo_, sy_, gy_), d = Bin(by1, y_lo_, sy_, gy_);
-    r[0] = std::min(a, b), r[1] = std::max(a, b), r[2] = std::min(c, d), r[3] = std::max(c, d);
-  }
-  int gx_ = 1, gy_ = 1;
-  double x_lo_ = 0, y_lo_ = 0, sx_ = 0, sy_ = 0;  // bins per unit of x and y
-  std::vector<int> tile_range_;                   // per tile: bin x range, bin y range (inclusive)
+  BinGrid geo_;
   std::size_t n_ = 0, words_ = 0;
   std::vector<uint64_t> bits_;  // per bin (row-major), words_ words: bit i = plane i
+};
+
+/// The bins (one tile each) of a set of tiles, for CameraPlanes' pre-cull: a plane whose projection
+/// lies in a box that meets no marked bin cannot be a candidate of a marked tile (BinGrid's
+/// contract), so CameraPlanes may leave it out when only the marked tiles are rendered.
+class TileMask {
+ public:
+  void Init(const TileGrid& grid) {
+    geo_.Init(grid, 1);
+    sat_.assign(static_cast<std::size_t>(geo_.bins_x() + 1) * (geo_.bins_y() + 1), 0);
+  }
+  /// Marks the bins of the tiles t with marked(t) (a predicate over the grid's tiles, 0 .. n - 1).
+  template <typename F>
+  void Mark(int n, F&& marked) {
+    const int gx = geo_.bins_x(), gy = geo_.bins_y(), w = gx + 1;
+    std::fill(sat_.begin(), sat_.end(), 0);
+    for (int t = 0; t < n; ++t) {
+      if (!marked(t)) continue;
+      const int* r = geo_.TileRange(t);
+      for (int by = r[2]; by <= r[3]; ++by) {
+        for (int bx = r[0]; bx <= r[1]; ++bx) sat_[static_cast<std::size_t>(by + 1) * w + bx + 1] = 1;
+      }
+    }
+    // Summed-area table: sat(x, y) = marked bins in [0, x) x [0, y).
+    for (int y = 1; y <= gy; ++y) {
+      for (int x = 1; x <= gx; ++x) {
+        const std::size_t i = static_cast<std::size_t>(y) * w + x;
+        sat_[i] += sat_[i - 1] + sat_[i - w] - sat_[i - w - 1];
+      }
+    }
+  }
+  /// True if the box [x0, x1] x [y0, y1] (finite) meets a marked bin.
+  bool Any(double x0, double x1, double y0, double y1) const {
+    int r[4];
+    geo_.Range(x0, x1, y0, y1, r);
+    const std::size_t w = static_cast<std::size_t>(geo_.bins_x()) + 1;
+    const auto at = [&](int x, int y) { return sat_[static_cast<std::size_t>(y) * w + static_cast<std::size_t>(x)]; };
+    return at(r[1] + 1, r[3] + 1) - at(r[0], r[3] + 1) - at(r[1] + 1, r[2]) + at(r[0], r[2]) > 0;
+  }
+
+ private:
+  BinGrid geo_;
+  std::vector<int> sat_;  // (bins_x + 1) x (bins_y + 1)
 };
 
 /// TileCandidates(planes, boxes, grid, t, out) over the planes of tile t's bins only (same result).
@@ -311,13 +375,15 @@ void TileCandidates(const std::vector<CameraPlane<Real>>& planes, const Real* bo
 enum class PlaneOrder { kByDepth, kScene };
 
 /// Planes visible from T_world_cam (in front of z = z_clip, projection overlapping the given
-/// ray box), in `order`.
+/// ray box), in `order`. With `mask`, a plane whose bounding sphere lies in front of z = z_clip and
+/// projects into a box (padded beyond the plane's float box) that meets no marked bin is left out:
+/// the output then serves the marked tiles only (their candidate lists are unchanged).
 /// `spheres` (optional, from PlaneSpheres(scene)) holds each plane's bounding sphere for the
 /// cull, precomputed: the same values as computed inside.
 template <typename Real>
 void CameraPlanes(const Scene& scene, const SE3& T_world_cam, double z_clip, double bx0, double bx1, double by0,
                   double by1, std::vector<CameraPlane<Real>>* out, const std::vector<double>* spheres = nullptr,
-                  PlaneOrder order = PlaneOrder::kByDepth);
+                  PlaneOrder order = PlaneOrder::kByDepth, const TileMask* mask = nullptr);
 
 /// Orders candidate positions into scene-ordered planes (PlaneOrder::kScene; the positions
 /// ascending, as TileCandidates returns them) by (zmin, plane): the order the candidates of
