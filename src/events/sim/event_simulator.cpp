@@ -12,6 +12,7 @@
 
 #include "the_sean/events/sim/huge_page_allocator.hpp"
 #include "the_sean/util/error.hpp"
+#include "the_sean/util/radix_sort.hpp"
 #include "the_sean/util/rng.hpp"
 #include "the_sean/util/thread_pool.hpp"
 #include "the_sean/util/time.hpp"
@@ -929,7 +930,7 @@ void EventSimulator::Impl::Emit(int64_t release, const Sink& sink, bool final) {
     // Noise of every epoch that starts by the release time (its later events stay pending).
     const int64_t last_epoch = (final ? t1 : release) / kEpochNs;
     for (; c.next_epoch <= last_epoch; ++c.next_epoch) Noise(static_cast<int>(ci), c.next_epoch, &c.fresh);
-    std::sort(c.fresh.begin(), c.fresh.end());
+    RadixSortKeys(&c.fresh, &c.merged);  // merged: scratch here, rebuilt below
     c.merged.clear();
     c.merged.reserve(c.kept.size() + c.fresh.size());
     std::merge(c.kept.begin(), c.kept.end(), c.fresh.begin(), c.fresh.end(), std::back_inserter(c.merged));

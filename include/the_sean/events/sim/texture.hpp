@@ -160,16 +160,29 @@ class Texture {
   template <int N>
   __attribute__((always_inline)) void PrefetchN(typename Lanes<N>::F u, typename Lanes<N>::F v,
                                                 typename Lanes<N>::F lod) const {
+    using I = typename Lanes<N>::I;
     const LodSplit<N> s = SplitLod<N>(lod);
-    const int top = static_cast<int>(lv_.size()) - 1;
-    for (int j = 0; j < N; ++j) {
-      const Level& a = lv_[static_cast<std::size_t>(std::min(s.first[j], top))];
-      PrefetchLevel(a, u[j] * a.scale, v[j] * a.scale);
-      if (s.any_mid) {
-        const Level& b = lv_[static_cast<std::size_t>(std::min(s.k[j] + 1, top))];
-        PrefetchLevel(b, u[j] * b.scale, v[j] * b.scale);
+    const I top = I{} + (static_cast<int32_t>(lv_.size()) - 1);
+    // Per level: the corners the lookup reads (first and last texel of the 2 x 2 footprint), with
+    // the index arithmetic in vectors when all lanes are on one level (the usual case).
+    auto level = [&](I k) {
+      k = k < top ? k : top;
+      if (AllLanes(k == (I{} + k[0]))) {
+        const Level& l = lv_[static_cast<std::size_t>(k[0])];
+        const Footprint<N> f = FootprintN<N>(l, u, v);
+        for (int j = 0; j < N; ++j) {
+          __builtin_prefetch(l.data + f.i00[j], 0, 2);
+          __builtin_prefetch(l.data + f.i11[j], 0, 2);
+        }
+      } else {
+        for (int j = 0; j < N; ++j) {
+          const Level& l = lv_[static_cast<std::size_t>(k[j])];
+          PrefetchLevel(l, u[j] * l.scale, v[j] * l.scale);
+        }
       }
-    }
+    };
+    level(s.first);
+    if (s.any_mid) level(s.k + 1);
   }
   void Prefetch4(v4f u, v4f v, v4f lod) const { PrefetchN<4>(u, v, lod); }
 
@@ -250,38 +263,71 @@ class Texture {
       return typename Lanes<N>::I{t[i[0]], t[i[1]], t[i[2]], t[i[3]], t[i[4]], t[i[5]], t[i[6]], t[i[7]]};
     }
   }
+  /// Bilinear footprint of N points on level l (what Bilinear computes per point): the offsets
+  /// of the four texels and the fractions.
   template <int N>
-  __attribute__((always_inline)) typename Lanes<N>::F BilinearN(typename Lanes<N>::I k, typename Lanes<N>::F u,
-                                                                typename Lanes<N>::F v) const {
+  struct alignas(sizeof(typename Lanes<N>::F)) Footprint {  // explicit: see RenderTile's Group
+    typename Lanes<N>::I i00, i01, i10, i11;
+    typename Lanes<N>::F fx, fy;
+  };
+  template <int N>
+  __attribute__((always_inline)) Footprint<N> FootprintN(const Level& l, typename Lanes<N>::F u,
+                                                         typename Lanes<N>::F v) const {
     using F = typename Lanes<N>::F;
     using I = typename Lanes<N>::I;
-    const bool one_level = AllLanes(k == (I{} + k[0]));
-    if (!one_level) {  // lanes on different levels: one by one
-      F out;
-      for (int j = 0; j < N; ++j) {
-        const Level& l = lv_[static_cast<std::size_t>(k[j])];
-        out[j] = Bilinear(l, u[j] * l.scale, v[j] * l.scale);
-      }
-      return out;
-    }
-    const Level& l = lv_[static_cast<std::size_t>(k[0])];
+    Footprint<N> f;
     F uu = u * l.scale, vv = v * l.scale;
     uu += 0.5f;
     vv += 0.5f;
     const I xi = __builtin_convertvector(uu, I), yi = __builtin_convertvector(vv, I);
-    const F fx = uu - __builtin_convertvector(xi, F), fy = vv - __builtin_convertvector(yi, F);
+    f.fx = uu - __builtin_convertvector(xi, F);
+    f.fy = vv - __builtin_convertvector(yi, F);
     const I xa = (xi - 1) & l.mask, xb = xi & l.mask, ya = (yi - 1) & l.mask, yb = yi & l.mask;
     const int bwm = (1 << l.bw) - 1, bhm = (1 << l.bh) - 1;
     const I x0 = ((xa >> l.bw) << (l.bw + l.bh)) | (xa & bwm), x1 = ((xb >> l.bw) << (l.bw + l.bh)) | (xb & bwm);
     const I r0 = ((ya >> l.bh) << (l.log2n + l.bh)) | ((ya & bhm) << l.bw);
     const I r1 = ((yb >> l.bh) << (l.log2n + l.bh)) | ((yb & bhm) << l.bw);
-    const I i00 = r0 + x0, i01 = r0 + x1, i10 = r1 + x0, i11 = r1 + x1;
+    f.i00 = r0 + x0;
+    f.i01 = r0 + x1;
+    f.i10 = r1 + x0;
+    f.i11 = r1 + x1;
+    return f;
+  }
+  template <int N>
+  __attribute__((always_inline)) typename Lanes<N>::F BilinearN(typename Lanes<N>::I k, typename Lanes<N>::F u,
+                                                                typename Lanes<N>::F v) const {
+    using F = typename Lanes<N>::F;
+    using I = typename Lanes<N>::I;
+    if (AllLanes(k == (I{} + k[0]))) return BilinearLevelN<N>(lv_[static_cast<std::size_t>(k[0])], u, v);
+    int k0 = k[0], k1 = k[0];
+    for (int j = 1; j < N; ++j) {
+      k0 = std::min<int>(k0, k[j]);
+      k1 = std::max<int>(k1, k[j]);
+    }
+    if (k1 == k0 + 1) {  // two adjacent levels (a surface at the lod boundary): both, per lane its own
+      const F s0 = BilinearLevelN<N>(lv_[static_cast<std::size_t>(k0)], u, v);
+      const F s1 = BilinearLevelN<N>(lv_[static_cast<std::size_t>(k1)], u, v);
+      return k == (I{} + k0) ? s0 : s1;
+    }
+    F out;  // lanes on further apart levels: one by one
+    for (int j = 0; j < N; ++j) {
+      const Level& l = lv_[static_cast<std::size_t>(k[j])];
+      out[j] = Bilinear(l, u[j] * l.scale, v[j] * l.scale);
+    }
+    return out;
+  }
+  /// Bilinear() of N points on one level.
+  template <int N>
+  __attribute__((always_inline)) typename Lanes<N>::F BilinearLevelN(const Level& l, typename Lanes<N>::F u,
+                                                                     typename Lanes<N>::F v) const {
+    using F = typename Lanes<N>::F;
+    const Footprint<N> f = FootprintN<N>(l, u, v);
     const uint16_t* t = l.data;
     // Gathered as integer vectors (no float stores reloaded as a vector: no store-forwarding stall).
-    const F a = __builtin_convertvector(Gather<N>(t, i00), F), b = __builtin_convertvector(Gather<N>(t, i01), F);
-    const F c = __builtin_convertvector(Gather<N>(t, i10), F), d = __builtin_convertvector(Gather<N>(t, i11), F);
-    const F top = a + fx * (b - a), bot = c + fx * (d - c);
-    return lo_ + step_ * (top + fy * (bot - top));
+    const F a = __builtin_convertvector(Gather<N>(t, f.i00), F), b = __builtin_convertvector(Gather<N>(t, f.i01), F);
+    const F c = __builtin_convertvector(Gather<N>(t, f.i10), F), d = __builtin_convertvector(Gather<N>(t, f.i11), F);
+    const F top = a + f.fx * (b - a), bot = c + f.fx * (d - c);
+    return lo_ + step_ * (top + f.fy * (bot - top));
   }
   void BuildPyramid(std::vector<float> linear, ThreadPool* pool);
   void Index();
