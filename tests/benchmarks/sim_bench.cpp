@@ -9,6 +9,7 @@
 #include <filesystem>
 
 #include "the_sean/events/sim/event_simulator.hpp"
+#include "the_sean/events/sim/renderer.hpp"
 #include "the_sean/events/sim/twin.hpp"
 #include "the_sean/util/log.hpp"
 #include "the_sean/util/time.hpp"
@@ -61,6 +62,55 @@ void BM_SimulatorCore(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(pixels), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_SimulatorCore)->Args({240, 1})->Args({346, 1})->Args({640, 1})->Args({640, 0})->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
+
+// Tile culling of a street-like scene (1000 small planes receding to 200 m along the view, a road and
+// two facades) on a 640 x 480 grid of 16 px tiles: every tile's candidate list, by a linear pass over
+// all planes' boxes (arg 0) or over the planes of the tile's bins (arg 1, PlaneBins of 4 x 4 tiles,
+// binning included). Both give the same lists (tests/events/sim_render_test.cpp).
+void BM_TileCandidates(benchmark::State& state) {
+  const bool binned = state.range(0) != 0;
+  const RayTable rays = RayTable::Pinhole(640, 480, 560.0, 560.0, 319.5, 239.5);
+  const TileGrid grid = TileGrid::Build(rays, 16);
+  Scene scene;
+  uint64_t h = 3;
+  auto uni = [&](double a, double b) {
+    h = h * 6364136223846793005ULL + 1442695040888963407ULL;
+    return a + (b - a) * static_cast<double>(h >> 11) * (1.0 / 9007199254740992.0);
+  };
+  scene.planes.push_back(MakeRect(Vec3(-6, 1.5, 2), Vec3::UnitX(), Vec3::UnitZ(), 12, 200, 0, "road"));
+  scene.planes.push_back(MakeRect(Vec3(-6, 1.5, 2), Vec3::UnitZ(), -Vec3::UnitY(), 200, 11.5, 0, "facadeL"));
+  scene.planes.push_back(MakeRect(Vec3(6, 1.5, 2), Vec3::UnitZ(), -Vec3::UnitY(), 200, 11.5, 0, "facadeR"));
+  for (int k = 0; k < 1000; ++k) {
+    const double z = uni(4.0, 200.0), side = k % 2 == 0 ? -5.8 : 5.8;
+    scene.planes.push_back(MakeRect(Vec3(side, uni(-8.0, 1.0), z), Vec3::UnitZ(), Vec3::UnitY(), uni(0.5, 3.0),
+                                    uni(0.3, 2.0), 0, "window"));
+  }
+  std::vector<CameraPlane<float>> planes;
+  CameraPlanes<float>(scene, SE3::Identity(), 1e-3, rays.x_min, rays.x_max, rays.y_min, rays.y_max, &planes, nullptr,
+                      PlaneOrder::kScene);
+  std::vector<float> boxes;
+  for (const auto& p : planes) boxes.insert(boxes.end(), {p.bx0, p.bx1, p.by0, p.by1});
+  PlaneBins bins;
+  bins.Init(grid, 4);
+  std::vector<int32_t> cand;
+  int64_t tiles = 0, found = 0;
+  for (auto _ : state) {
+    if (binned) bins.Build(boxes.data(), planes.size());
+    for (int t = 0; t < static_cast<int>(grid.size()); ++t) {
+      if (binned) {
+        TileCandidates(planes, boxes.data(), bins, grid, t, &cand);
+      } else {
+        TileCandidates(planes, boxes.data(), grid, t, &cand);
+      }
+      found += static_cast<int64_t>(cand.size());
+    }
+    tiles += static_cast<int64_t>(grid.size());
+  }
+  state.counters["planes_in_view"] = static_cast<double>(planes.size());
+  state.counters["candidates_per_tile"] = static_cast<double>(found) / std::max<int64_t>(1, tiles);
+  state.counters["ns_per_tile"] = benchmark::Counter(static_cast<double>(tiles), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_TileCandidates)->Arg(0)->Arg(1);
 
 void BM_TextureSample(benchmark::State& state) {
   TextureOptions o;
