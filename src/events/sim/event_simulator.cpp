@@ -659,12 +659,11 @@ __attribute__((always_inline)) inline void EventSimulator::Impl::RenderTileLanes
   int64_t* tlast = c.tlast.data() + static_cast<std::size_t>(t) * T2;
   const int xb = c.grid.x_begin(t), xe = c.grid.x_end(t), yb = c.grid.y_begin(t), ye = c.grid.y_end(t);
   const int tw = xe - xb;
-  thread_local std::vector<float> lbuf;
-  lbuf.resize(static_cast<std::size_t>(tw) * (ye - yb));
-  // Pass 1: log intensity of every pixel (nearest hit, texture), N pixels of a row at a time,
-  // in two sweeps over the tile: (a) ray casting, shading constants and mip level per group of
-  // N, prefetching the texels it will read; (b) texture sampling (by then mostly from cache).
-  // Every lane computes exactly what the scalar ray cast and Texture::Sample compute.
+  // Log intensity of every pixel (nearest hit, texture), N pixels of a row at a time, in two
+  // sweeps over the tile: (a) ray casting, shading constants and mip level per group of N,
+  // prefetching the texels it will read; (b) texture sampling (by then mostly from cache) and the
+  // threshold crossings against the previous render. Every lane computes exactly what the scalar
+  // ray cast and Texture::Sample compute.
   const F zclip = F{} + kZClip;
   const F big = F{} + 1e30f;
   const I iota = Iota<I>();
@@ -676,7 +675,7 @@ __attribute__((always_inline)) inline void EventSimulator::Impl::RenderTileLanes
     F bu, bv, lod, pa, pb, lk;
     const Texture* tex[N];
     I tl;
-    float* dst;
+    std::size_t li, pix;  // lane 0: local index in the tile's state arrays, pixel index (y * width + x)
     int nl;
     bool same, textured, any_tex;
   };
@@ -684,8 +683,8 @@ __attribute__((always_inline)) inline void EventSimulator::Impl::RenderTileLanes
   groups.resize(static_cast<std::size_t>((tw + N - 1) / N) * (ye - yb));
   std::size_t ng = 0;
   for (int y = yb; y < ye; ++y) {
-    float* lrow = lbuf.data() + static_cast<std::size_t>(y - yb) * tw - xb;
     const std::size_t row = static_cast<std::size_t>(y - yb) * T - static_cast<std::size_t>(xb);  // + x: local index
+    const std::size_t prow = static_cast<std::size_t>(y) * c.width;                               // + x: pixel index
     for (int x = xb; x < xe; x += N) {
       Group& g = groups[ng++];
       const int nl = std::min(N, xe - x);
@@ -756,7 +755,8 @@ __attribute__((always_inline)) inline void EventSimulator::Impl::RenderTileLanes
       g.pb = pb;
       g.lk = lk;
       g.tl = tl;
-      g.dst = lrow + x;
+      g.li = row + static_cast<std::size_t>(x);
+      g.pix = prow + static_cast<std::size_t>(x);
       g.nl = nl;
       g.same = same;
       g.textured = textured;
@@ -779,34 +779,8 @@ __attribute__((always_inline)) inline void EventSimulator::Impl::RenderTileLanes
       }
     }
   }
-  for (std::size_t gi = 0; gi < ng; ++gi) {
-    const Group& g = groups[gi];
-    F L = g.pb;
-    if (g.any_tex) {
-      F sample;
-      if (g.same && g.textured) {
-        sample = g.tex[0]->template SampleN<N>(g.bu, g.bv, g.lod);
-      } else {
-        for (int j = 0; j < N; ++j) sample[j] = g.tex[j] != nullptr ? g.tex[j]->Sample(g.bu[j], g.bv[j], g.lod[j]) : 0.0f;
-      }
-      L = g.tl ? g.pb + g.pa * sample : g.pb;
-    }
-    const F out = L + g.lk * leak_t;
-    if (g.nl == N) {
-      std::memcpy(g.dst, &out, sizeof(F));
-    } else {
-      for (int j = 0; j < g.nl; ++j) g.dst[j] = out[j];
-    }
-  }
-  float zmin = zmin4[0];
-  min_lod = lod_min4[0];
-  for (int j = 1; j < N; ++j) {
-    zmin = std::min(zmin, zmin4[j]);
-    min_lod = std::min(min_lod, lod_min4[j]);
-  }
-  for (int j = 0; j < N; ++j) aliased += alias4[j];
-  const float invz = zmin < 1e29f ? 1.0f / zmin : 0.0f;
-  // Pass 2: threshold crossings (ESIM) against the previous render.
+  // Threshold crossings (ESIM) of pixel i (local index; pix: pixel index) from the previous render's
+  // log intensity lp to ln, at times interpolated linearly inside (tau, t_new].
   auto crossings = [&](std::size_t i, std::size_t pix, float ln, float lp) {
     float ref = refs[i];
     const float cp = cps[i], cm = cms[i];
@@ -836,47 +810,61 @@ __attribute__((always_inline)) inline void EventSimulator::Impl::RenderTileLanes
     tlast[i] = tl;
     refs[i] = ref;
   };
-  for (int y = yb; y < ye; ++y) {
-    const float* lrow = lbuf.data() + static_cast<std::size_t>(y - yb) * tw - xb;
-    const std::size_t row = static_cast<std::size_t>(y - yb) * T - static_cast<std::size_t>(xb);  // + x: local index
-    const std::size_t prow = static_cast<std::size_t>(y) * c.width;                               // + x: pixel index
+  for (std::size_t gi = 0; gi < ng; ++gi) {
+    const Group& g = groups[gi];
+    F L = g.pb;
+    if (g.any_tex) {
+      F sample;
+      if (g.same && g.textured) {
+        sample = g.tex[0]->template SampleN<N>(g.bu, g.bv, g.lod);
+      } else {
+        for (int j = 0; j < N; ++j) sample[j] = g.tex[j] != nullptr ? g.tex[j]->Sample(g.bu[j], g.bv[j], g.lod[j]) : 0.0f;
+      }
+      L = g.tl ? g.pb + g.pa * sample : g.pb;
+    }
+    const F ln = L + g.lk * leak_t;
+    // Pass 2 on the group right away: crossings against the previous render (in the same row-major
+    // order as a separate pass over the tile), the new log intensity becoming the previous one.
+    const std::size_t i = g.li;
     if (!emit) {
-      for (int x = xb; x < xe; ++x) {
-        const std::size_t i = row + x;
-        const float ln = lrow[x];
-        lprev[i] = ln;
+      for (int j = 0; j < g.nl; ++j) {
+        lprev[i + j] = ln[j];
         if (random_ref) {
-          const double u = ToUnit(HashKeys(seed, prow + x, kKeyRef, static_cast<uint64_t>(ci)));
-          refs[i] = static_cast<float>(ln - cps[i] + (cps[i] + cms[i]) * u);  // no pending crossing: L - C+ < ref < L + C-
+          const double u = ToUnit(HashKeys(seed, g.pix + j, kKeyRef, static_cast<uint64_t>(ci)));
+          refs[i + j] = static_cast<float>(ln[j] - cps[i + j] + (cps[i + j] + cms[i + j]) * u);  // no pending crossing: L - C+ < ref < L + C-
         } else {
-          refs[i] = ln;
+          refs[i + j] = ln[j];
         }
       }
-      continue;
-    }
-    int x = xb;
-    for (; x + N <= xe; x += N) {  // N pixels: most cross no threshold
-      const std::size_t i = row + x;
-      F ln, lp, ref, cp, cm;
-      std::memcpy(&ln, lrow + x, sizeof(F));
+    } else if (g.nl == N) {  // N pixels: most cross no threshold
+      F lp, ref, cp, cm;
       std::memcpy(&lp, lprev + i, sizeof(F));
       std::memcpy(&ref, refs + i, sizeof(F));
       std::memcpy(&cp, cps + i, sizeof(F));
       std::memcpy(&cm, cms + i, sizeof(F));
       std::memcpy(lprev + i, &ln, sizeof(F));
       const I fire = (ln >= ref + cp) | (ln <= ref - cm);
-      if (!AnyLane(fire)) continue;
-      for (int j = 0; j < N; ++j) {
-        if (fire[j]) crossings(i + j, prow + x + j, ln[j], lp[j]);
+      if (AnyLane(fire)) {
+        for (int j = 0; j < N; ++j) {
+          if (fire[j]) crossings(i + j, g.pix + j, ln[j], lp[j]);
+        }
+      }
+    } else {
+      for (int j = 0; j < g.nl; ++j) {
+        const float lp = lprev[i + j];
+        lprev[i + j] = ln[j];
+        crossings(i + j, g.pix + j, ln[j], lp);
       }
     }
-    for (; x < xe; ++x) {
-      const std::size_t i = row + x;
-      const float ln = lrow[x], lp = lprev[i];
-      lprev[i] = ln;
-      crossings(i, prow + x, ln, lp);
-    }
   }
+  float zmin = zmin4[0];
+  min_lod = lod_min4[0];
+  for (int j = 1; j < N; ++j) {
+    zmin = std::min(zmin, zmin4[j]);
+    min_lod = std::min(min_lod, lod_min4[j]);
+  }
+  for (int j = 0; j < N; ++j) aliased += alias4[j];
+  const float invz = zmin < 1e29f ? 1.0f / zmin : 0.0f;
   ts.invz = invz;
   ts.tau = t_new;
   ts.min_lod = min_lod;
