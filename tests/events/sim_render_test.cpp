@@ -100,20 +100,28 @@ TEST(RenderDepth, GroundPlaneEndingJustBehindTheCameraIsHitEverywhereBelowTheHor
   }
 }
 
+// n rectangles with origins uniform in the box [lo, hi], random orientations and sides uniform in
+// [side_lo, side_hi].
+Scene RandomRects(Rng* rng, int n, const Vec3& lo, const Vec3& hi, double side_lo, double side_hi) {
+  Scene scene;
+  for (int k = 0; k < n; ++k) {
+    const Vec3 o(rng->Uniform(lo.x(), hi.x()), rng->Uniform(lo.y(), hi.y()), rng->Uniform(lo.z(), hi.z()));
+    const double a = rng->Uniform(0.0, 6.283185307179586);
+    const Vec3 u(std::cos(a), std::sin(a), rng->Uniform(-0.5, 0.5));
+    const Vec3 w = u.cross(Vec3(rng->Uniform(-1.0, 1.0), rng->Uniform(-1.0, 1.0), 1.0)).normalized();
+    scene.planes.push_back(
+        MakeRect(o, u.normalized(), w, rng->Uniform(side_lo, side_hi), rng->Uniform(side_lo, side_hi), 0, "p"));
+  }
+  return scene;
+}
+
 TEST(TileCandidates, CompactBoxesAndPrecomputedSpheresGiveTheSameCulling) {
   // The renderer's fast paths (bounding spheres precomputed, boxes read from a compact array and
   // compared in float lanes) must select exactly the planes of the reference code, including
   // tiles whose box edge lies exactly on, or one double step beside, a plane's float box edge.
   const RayTable rays = RayTable::Pinhole(96, 64, 60.0, 60.0, 47.5, 31.5);
   Rng rng(7);
-  Scene scene;
-  for (int k = 0; k < 60; ++k) {
-    const Vec3 o(rng.Uniform(-4.0, 4.0), rng.Uniform(-3.0, 3.0), rng.Uniform(0.5, 8.0));
-    const double a = rng.Uniform(0.0, 6.283185307179586);
-    const Vec3 u(std::cos(a), std::sin(a), rng.Uniform(-0.5, 0.5));
-    const Vec3 w = u.cross(Vec3(rng.Uniform(-1.0, 1.0), rng.Uniform(-1.0, 1.0), 1.0)).normalized();
-    scene.planes.push_back(MakeRect(o, u.normalized(), w, rng.Uniform(0.1, 3.0), rng.Uniform(0.1, 3.0), 0, "p"));
-  }
+  const Scene scene = RandomRects(&rng, 60, Vec3(-4.0, -3.0, 0.5), Vec3(4.0, 3.0, 8.0), 0.1, 3.0);
   const std::vector<double> spheres = PlaneSpheres(scene);
   TileGrid grid = TileGrid::Build(rays, 16);
   int exact_edges = 0, tested = 0;
@@ -192,19 +200,12 @@ TEST(TileCandidates, CompactBoxesAndPrecomputedSpheresGiveTheSameCulling) {
 }
 
 TEST(TileMask, PreCulledPlanesGiveTheMarkedTilesTheSameCandidates) {
-  // CameraPlanes with a mask of some tiles leaves out planes (here: most of a row of small planes
-  // receding along the view, as a street's facades do) while every marked tile keeps exactly the
+  // CameraPlanes with a mask of some tiles leaves out planes (here: 200 small planes scattered up
+  // to 60 m, most of them far and small, as a street's) while every marked tile keeps exactly the
   // candidate planes, in the same order, that it has with all planes.
   const RayTable rays = RayTable::Pinhole(160, 120, 100.0, 100.0, 79.5, 59.5);
   Rng rng(11);
-  Scene scene;
-  for (int k = 0; k < 200; ++k) {
-    const Vec3 o(rng.Uniform(-6.0, 6.0), rng.Uniform(-4.0, 4.0), rng.Uniform(1.0, 60.0));
-    const double a = rng.Uniform(0.0, 6.283185307179586);
-    const Vec3 u(std::cos(a), std::sin(a), rng.Uniform(-0.5, 0.5));
-    const Vec3 w = u.cross(Vec3(rng.Uniform(-1.0, 1.0), rng.Uniform(-1.0, 1.0), 1.0)).normalized();
-    scene.planes.push_back(MakeRect(o, u.normalized(), w, rng.Uniform(0.05, 1.5), rng.Uniform(0.05, 1.5), 0, "p"));
-  }
+  const Scene scene = RandomRects(&rng, 200, Vec3(-6.0, -4.0, 1.0), Vec3(6.0, 4.0, 60.0), 0.05, 1.5);
   const std::vector<double> spheres = PlaneSpheres(scene);
   const TileGrid grid = TileGrid::Build(rays, 16);
   TileMask mask;
