@@ -737,13 +737,26 @@ __attribute__((always_inline)) inline void EventSimulator::Impl::RenderTileLanes
         textured = any_tex = p.tex != nullptr;
         tl = I{} + (textured ? -1 : 0);
       } else {
+        // Lanes on several planes (or the sky): the constants by lane selects, one distinct plane
+        // at a time (vector blends, not lane stores that a vector load would then wait for).
+        pa = F{};
+        pb = F{} + sky;
+        kfp = F{} + 1.0f;
+        tl = I{};
+        I todo = hit;
+        while (AnyLane(todo)) {
+          int j = 0;
+          while (todo[j] == 0) ++j;
+          const RenderPlane& p = rp[sel[j]];
+          const I m = sel == (I{} + sel[j]);
+          pa = m ? F{} + p.a : pa;
+          pb = m ? F{} + p.b : pb;
+          kfp = m ? F{} + p.kfp : kfp;
+          if (p.tex != nullptr) tl |= m;
+          todo &= ~m;
+        }
         for (int j = 0; j < N; ++j) {
-          const RenderPlane* p = sel[j] >= 0 ? &rp[sel[j]] : nullptr;
-          pa[j] = p != nullptr ? p->a : 0.0f;
-          pb[j] = p != nullptr ? p->b : sky;
-          kfp[j] = p != nullptr ? p->kfp : 1.0f;
-          g.tex[j] = p != nullptr ? p->tex : nullptr;
-          tl[j] = g.tex[j] != nullptr ? -1 : 0;
+          g.tex[j] = sel[j] >= 0 ? rp[sel[j]].tex : nullptr;
           same = same && g.tex[j] == g.tex[0];
           textured = textured && g.tex[j] != nullptr;
           any_tex = any_tex || g.tex[j] != nullptr;
