@@ -89,7 +89,7 @@ void BM_TileCandidates(benchmark::State& state) {
   CameraPlanes<float>(scene, SE3::Identity(), 1e-3, rays.x_min, rays.x_max, rays.y_min, rays.y_max, &planes, nullptr,
                       PlaneOrder::kScene);
   std::vector<float> boxes;
-  for (const auto& p : planes) boxes.insert(boxes.end(), {p.bx0, p.bx1, p.by0, p.by1});
+  CompactBoxes(planes, &boxes);
   PlaneBins bins;
   bins.Init(grid, 4);
   std::vector<int32_t> cand;

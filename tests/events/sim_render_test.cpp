@@ -138,7 +138,7 @@ TEST(TileCandidates, CompactBoxesAndPrecomputedSpheresGiveTheSameCulling) {
       ASSERT_EQ(ref[i].zmin, fast[i].zmin);
     }
     std::vector<float> boxes;
-    for (const auto& p : ref) boxes.insert(boxes.end(), {p.bx0, p.bx1, p.by0, p.by1});
+    CompactBoxes(ref, &boxes);
     // Move some tile boxes onto (or one double step beside) a plane's box edge.
     TileGrid g = grid;
     for (std::size_t t = 0; t < g.size(); ++t) {
@@ -169,10 +169,7 @@ TEST(TileCandidates, CompactBoxesAndPrecomputedSpheresGiveTheSameCulling) {
                         PlaneOrder::kScene);
     ASSERT_EQ(scene_order.size(), ref.size());
     std::vector<float> scene_boxes, scene_zmin;
-    for (const auto& p : scene_order) {
-      scene_boxes.insert(scene_boxes.end(), {p.bx0, p.bx1, p.by0, p.by1});
-      scene_zmin.push_back(p.zmin);
-    }
+    CompactBoxes(scene_order, &scene_boxes, &scene_zmin);
     PlaneBins bins[3], scene_bins;
     for (int k = 0; k < 3; ++k) {
       bins[k].Init(g, k + 1);
@@ -223,7 +220,7 @@ TEST(TileMask, PreCulledPlanesGiveTheMarkedTilesTheSameCandidates) {
     dropped += static_cast<int>(all.size() - some.size());
     auto lists = [&](const std::vector<CameraPlane<float>>& planes, int t) {
       std::vector<float> boxes;
-      for (const auto& p : planes) boxes.insert(boxes.end(), {p.bx0, p.bx1, p.by0, p.by1});
+      CompactBoxes(planes, &boxes);
       std::vector<int32_t> cand;
       TileCandidates(planes, boxes.data(), grid, t, &cand);
       std::vector<int32_t> ids;

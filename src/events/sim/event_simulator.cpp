@@ -553,18 +553,8 @@ __attribute__((always_inline)) inline float EventSimulator::Impl::FlowsLanes(Cam
 
 void EventSimulator::Impl::MakeRenderPlanes(Cam* c) const {
   c->rplanes.resize(c->planes.size());
-  c->plane_boxes.resize(4 * c->planes.size());
-  for (std::size_t k = 0; k < c->planes.size(); ++k) {
-    const CameraPlane<float>& p = c->planes[k];
-    float* b = c->plane_boxes.data() + 4 * k;
-    b[0] = p.bx0;
-    b[1] = p.bx1;
-    b[2] = p.by0;
-    b[3] = p.by1;
-  }
+  CompactBoxes(c->planes, &c->plane_boxes, &c->plane_zmin);
   c->bins.Build(c->plane_boxes.data(), c->planes.size());
-  c->plane_zmin.resize(c->planes.size());
-  for (std::size_t k = 0; k < c->planes.size(); ++k) c->plane_zmin[k] = c->planes[k].zmin;
   for (std::size_t k = 0; k < c->planes.size(); ++k) {
     const CameraPlane<float>& p = c->planes[k];
     const PlaneLook& l = looks[static_cast<std::size_t>(p.plane)];

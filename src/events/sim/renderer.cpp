@@ -402,12 +402,7 @@ SurveyResult SurveyScene(const Scene& scene, const std::vector<SimCamera>& camer
       // TileCandidates over by-depth planes).
       CameraPlanes<double>(scene, T, kZClip, rays.x_min, rays.x_max, rays.y_min, rays.y_max, &planes, &spheres,
                            PlaneOrder::kScene);
-      boxes.clear();
-      zmin.clear();
-      for (const auto& p : planes) {
-        boxes.insert(boxes.end(), {p.bx0, p.bx1, p.by0, p.by1});
-        zmin.push_back(p.zmin);
-      }
+      CompactBoxes(planes, &boxes, &zmin);
       PlaneBins bins = bins0[c];
       bins.Build(boxes.data(), planes.size());
       double nohit = 0, count = 0;

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <initializer_list>
 #include <type_traits>
 #include <vector>
 
@@ -167,7 +168,26 @@ struct FloatBoxTest {
     return LaneBits((v > hi) | (v < lo));
   }
 };
+/// The box at b (bx0, bx1, by0, by1) meets [x0, x1] x [y0, y1] (the scalar form of the test).
+template <typename Real>
+inline bool BoxMeets(const Real* b, double x0, double x1, double y0, double y1) {
+  return !(b[1] < x0 || b[0] > x1 || b[3] < y0 || b[2] > y1);
+}
 }  // namespace detail
+
+/// The planes' boxes as TileCandidates' compact array (bx0, bx1, by0, by1 of plane i at
+/// boxes[4 i .. 4 i + 3]) and, if `zmin` is given, their nearest depths (SortCandidates' keys).
+template <typename Real>
+void CompactBoxes(const std::vector<CameraPlane<Real>>& planes, std::vector<Real>* boxes,
+                  std::vector<Real>* zmin = nullptr) {
+  boxes->clear();
+  boxes->reserve(4 * planes.size());
+  for (const auto& p : planes) boxes->insert(boxes->end(), {p.bx0, p.bx1, p.by0, p.by1});
+  if (zmin == nullptr) return;
+  zmin->clear();
+  zmin->reserve(planes.size());
+  for (const auto& p : planes) zmin->push_back(p.zmin);
+}
 
 /// TileCandidates() with the planes' boxes also given as a compact array (bx0, bx1, by0, by1 of
 /// plane i at boxes[4 i .. 4 i + 3], as in `planes`): the same result, with the box test reading
@@ -199,9 +219,7 @@ void TileCandidates(const std::vector<CameraPlane<Real>>& planes, const Real* bo
     }
   }
   for (; i < n; ++i) {
-    const Real* b = boxes + 4 * i;
-    if (b[1] < x0 || b[0] > x1 || b[3] < y0 || b[2] > y1) continue;
-    sat(i);
+    if (detail::BoxMeets(boxes + 4 * i, x0, x1, y0, y1)) sat(i);
   }
 }
 
@@ -247,14 +265,13 @@ class PlaneBins {
   /// Bins of about tiles_per_bin x tiles_per_bin tiles over the bounding box of the grid's tiles.
   void Init(const TileGrid& grid, int tiles_per_bin) {
     geo_.Init(grid, tiles_per_bin);
-    n_ = words_ = 0;
+    words_ = 0;
     bits_.clear();
   }
   /// Bins n planes by their boxes (bx0, bx1, by0, by1 of plane i at boxes[4 i .. 4 i + 3]).
   template <typename Real>
   void Build(const Real* boxes, std::size_t n) {
     const int gx = geo_.bins_x(), gy = geo_.bins_y();
-    n_ = n;
     words_ = (n + 63) / 64;
     bits_.assign(static_cast<std::size_t>(gx) * gy * words_, 0);
     for (std::size_t i = 0; i < n; ++i) {
@@ -293,13 +310,12 @@ class PlaneBins {
       for (uint64_t m = w[k]; m != 0; m &= m - 1) f(k * 64 + static_cast<std::size_t>(__builtin_ctzll(m)));
     }
   }
-  std::size_t size() const { return n_; }
   int bins_x() const { return geo_.bins_x(); }
   int bins_y() const { return geo_.bins_y(); }
 
  private:
   BinGrid geo_;
-  std::size_t n_ = 0, words_ = 0;
+  std::size_t words_ = 0;
   std::vector<uint64_t> bits_;  // per bin (row-major), words_ words: bit i = plane i
 };
 
@@ -362,9 +378,7 @@ void TileCandidates(const std::vector<CameraPlane<Real>>& planes, const Real* bo
     });
   } else {
     bins.ForTile(t, [&](std::size_t i) {
-      const Real* b = boxes + 4 * i;
-      if (b[1] < x0 || b[0] > x1 || b[3] < y0 || b[2] > y1) return;
-      sat(i);
+      if (detail::BoxMeets(boxes + 4 * i, x0, x1, y0, y1)) sat(i);
     });
   }
 }
