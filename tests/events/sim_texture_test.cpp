@@ -97,9 +97,10 @@ TEST(Texture, TrilinearSampleIsContinuousInPositionAndLevel) {
 }
 
 TEST(Texture, SamplesAreBilinearInterpolationsOfTheLevelTablesAndSample4MatchesSample) {
-  // The levels are stored in cache-line blocks; level(k) is row-major. Bilinear interpolation
-  // of level(k) at texel centres i + 0.5 (periodic) must give SampleLevel, and Sample4 four
-  // scalar Samples bit for bit, at every level including the tiny ones (blocks smaller than 8x4).
+  // The levels are stored with a repeated row and column (the period); level(k) is the plain
+  // n x n table. Bilinear interpolation of level(k) at texel centres i + 0.5 (periodic) must give
+  // SampleLevel, also on the seam (footprints on the last and the first row or column), and
+  // Sample4 four scalar Samples bit for bit, at every level including the 1 x 1 and 2 x 2 ones.
   TextureOptions o;
   o.size_log2 = 6;
   o.min_feature_px = 2.0;
@@ -115,8 +116,13 @@ TEST(Texture, SamplesAreBilinearInterpolationsOfTheLevelTablesAndSample4MatchesS
     const std::vector<float> lk = t.level(k);
     const int n = t.size() >> k;
     double worst = 0.0;
-    for (int i = 0; i < 300; ++i) {
-      const float u = uni(0.0f, 3.0f * t.size()), v = uni(0.0f, 3.0f * t.size());
+    for (int i = 0; i < 304; ++i) {
+      float u = uni(0.0f, 3.0f * t.size()), v = uni(0.0f, 3.0f * t.size());
+      if (i >= 300) {  // footprints across the seam: x0 = n - 1 and/or y0 = n - 1, x1 and/or y1 = 0
+        const float seam = static_cast<float>(std::ldexp(n - 0.25, k));
+        u = (i & 1) != 0 ? seam : u;
+        v = (i & 2) != 0 ? seam : v;
+      }
       const double uu = u * std::ldexp(1.0, -k) - 0.5, vv = v * std::ldexp(1.0, -k) - 0.5;
       const int x0 = static_cast<int>(std::floor(uu)), y0 = static_cast<int>(std::floor(vv));
       const double fx = uu - x0, fy = vv - y0;

@@ -183,9 +183,7 @@ void Texture::Index() {
   lv_.clear();
   for (std::size_t k = 0; k < levels_.size(); ++k) {
     const int nk = n_ >> k;
-    const int lk = log2n_ - static_cast<int>(k);
-    lv_.push_back(Level{levels_[k].data(), nk, nk - 1, static_cast<float>(std::ldexp(1.0, -static_cast<int>(k))), lk,
-                        std::min(lk, kBlockLog2W), std::min(lk, kBlockLog2H)});
+    lv_.push_back(Level{levels_[k].data(), nk, nk - 1, static_cast<float>(std::ldexp(1.0, -static_cast<int>(k))), nk + 1});
   }
   top_ = static_cast<float>(levels_.size()) - 1.0f;
   mean_ = levels_.empty() ? 0.0f : lo_ + step_ * static_cast<float>(levels_.back()[0]);
@@ -193,10 +191,10 @@ void Texture::Index() {
 
 std::vector<float> Texture::level(int k) const {
   const auto& q = levels_[static_cast<std::size_t>(k)];
-  const int lk = log2n_ - k, nk = 1 << lk;
-  std::vector<float> out(q.size());
+  const int nk = n_ >> k;
+  std::vector<float> out(static_cast<std::size_t>(nk) * nk);
   for (int y = 0; y < nk; ++y) {
-    for (int x = 0; x < nk; ++x) out[static_cast<std::size_t>(y) * nk + x] = lo_ + step_ * static_cast<float>(q[static_cast<std::size_t>(Offset(lk, x, y))]);
+    for (int x = 0; x < nk; ++x) out[static_cast<std::size_t>(y) * nk + x] = lo_ + step_ * static_cast<float>(q[Offset(nk, x, y)]);
   }
   return out;
 }
@@ -227,12 +225,13 @@ void Texture::BuildPyramid(std::vector<float> linear, ThreadPool* pool) {
   step_ = hi > lo ? (hi - lo) / 65535.0f : 1.0f;
   for (std::size_t k = 0; k < logs.size(); ++k) {
     const auto& l = logs[k];
-    const int lk = log2n_ - static_cast<int>(k), nk = 1 << lk;
-    std::vector<uint16_t, HugePageAllocator<uint16_t>> q(l.size());
-    for (int y = 0; y < nk; ++y) {
-      for (int x = 0; x < nk; ++x) {
-        const float v = l[static_cast<std::size_t>(y) * nk + x];
-        q[static_cast<std::size_t>(Offset(lk, x, y))] = static_cast<uint16_t>(std::clamp(std::lround((v - lo_) / step_), 0L, 65535L));
+    const int nk = n_ >> static_cast<int>(k);
+    // + 1 texel: the 32-bit word of the last padded texel stays inside the table.
+    std::vector<uint16_t, HugePageAllocator<uint16_t>> q(static_cast<std::size_t>(nk + 1) * (nk + 1) + 1);
+    for (int y = 0; y <= nk; ++y) {
+      for (int x = 0; x <= nk; ++x) {  // row and column nk repeat row and column 0
+        const float v = l[static_cast<std::size_t>(y & (nk - 1)) * nk + (x & (nk - 1))];
+        q[Offset(nk, x, y)] = static_cast<uint16_t>(std::clamp(std::lround((v - lo_) / step_), 0L, 65535L));
       }
     }
     levels_.push_back(std::move(q));

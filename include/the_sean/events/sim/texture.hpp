@@ -172,7 +172,7 @@ class Texture {
         const Footprint<N> f = FootprintN<N>(l, u, v);
         for (int j = 0; j < N; ++j) {
           __builtin_prefetch(l.data + f.i00[j], 0, 2);
-          __builtin_prefetch(l.data + f.i11[j], 0, 2);
+          __builtin_prefetch(l.data + f.i00[j] + l.stride + 1, 0, 2);
         }
       } else {
         for (int j = 0; j < N; ++j) {
@@ -214,24 +214,23 @@ class Texture {
   double MeanGradient(int k) const;
 
  private:
-  // Storage order of a level: blocks of kBlockW x kBlockH texels (64 bytes, one cache line),
-  // blocks row-major, so that a bilinear footprint and the texels of neighbouring pixels share
-  // cache lines whatever the texture's orientation in the image (values are unaffected).
-  static constexpr int kBlockLog2W = 3, kBlockLog2H = 2;
+  // Storage of a level: (n + 1) x (n + 1) texels row-major, row and column n repeating row and
+  // column 0 (the period). A bilinear footprint's right neighbour is then always the next texel
+  // and its lower row always one stride on, wrap-around included: the two texels of a footprint
+  // row are one 32-bit word, and the footprint is two words (values are unaffected).
   struct Level {
     const uint16_t* data;
     int n;        // texels per side
     int mask;     // n - 1
     float scale;  // level-0 texel units -> level texels
-    int log2n;
-    int bw, bh;   // log2 of the block's width and height (smaller for tiny levels)
-    // Offset of texel (x, y) (both in [0, n)) = XOff(x) + YOff(y).
-    int XOff(int x) const { return ((x >> bw) << (bw + bh)) | (x & ((1 << bw) - 1)); }
-    int YOff(int y) const { return ((y >> bh) << (log2n + bh)) | ((y & ((1 << bh) - 1)) << bw); }
+    int stride;   // n + 1
   };
-  static int Offset(int log2n, int x, int y) {
-    const int bw = log2n < kBlockLog2W ? log2n : kBlockLog2W, bh = log2n < kBlockLog2H ? log2n : kBlockLog2H;
-    return (((x >> bw) << (bw + bh)) | (x & ((1 << bw) - 1))) + (((y >> bh) << (log2n + bh)) | ((y & ((1 << bh) - 1)) << bw));
+  static std::size_t Offset(int n, int x, int y) { return static_cast<std::size_t>(y) * (n + 1) + x; }
+  /// The word of texels i and i + 1 (little endian: texel i in the low half).
+  static uint32_t Pair(const uint16_t* t, int32_t i) {
+    uint32_t w;
+    std::memcpy(&w, t + i, sizeof(w));
+    return w;
   }
   /// (uu, vv) in level texels, >= 0; texel centres at i + 0.5.
   float Bilinear(const Level& l, float uu, float vv) const {
@@ -239,10 +238,9 @@ class Texture {
     vv += 0.5f;
     const int xi = static_cast<int>(uu), yi = static_cast<int>(vv);
     const float fx = uu - static_cast<float>(xi), fy = vv - static_cast<float>(yi);
-    const int x0 = l.XOff((xi - 1) & l.mask), x1 = l.XOff(xi & l.mask);
-    const int r0 = l.YOff((yi - 1) & l.mask), r1 = l.YOff(yi & l.mask);
+    const int i = ((yi - 1) & l.mask) * l.stride + ((xi - 1) & l.mask);  // texel (x0, y0); x1 = x0 + 1, y1 = y0 + 1
     const uint16_t* t = l.data;
-    const float a = t[r0 + x0], b = t[r0 + x1], c = t[r1 + x0], d = t[r1 + x1];
+    const float a = t[i], b = t[i + 1], c = t[i + l.stride], d = t[i + l.stride + 1];
     const float top = a + fx * (b - a), bot = c + fx * (d - c);
     return lo_ + step_ * (top + fy * (bot - top));
   }
@@ -250,24 +248,23 @@ class Texture {
     uu += 0.5f;
     vv += 0.5f;
     const int xi = static_cast<int>(uu), yi = static_cast<int>(vv);
-    const int x0 = l.XOff((xi - 1) & l.mask), x1 = l.XOff(xi & l.mask);
-    const int r0 = l.YOff((yi - 1) & l.mask), r1 = l.YOff(yi & l.mask);
-    __builtin_prefetch(l.data + r0 + x0, 0, 2);
-    __builtin_prefetch(l.data + r1 + x1, 0, 2);
+    const int i = ((yi - 1) & l.mask) * l.stride + ((xi - 1) & l.mask);
+    __builtin_prefetch(l.data + i, 0, 2);
+    __builtin_prefetch(l.data + i + l.stride + 1, 0, 2);
   }
+  /// Per lane the words Pair(t, i[j]) (texels i and i + 1).
   template <int N>
-  static __attribute__((always_inline)) typename Lanes<N>::I Gather(const uint16_t* t, typename Lanes<N>::I i) {
-    if constexpr (N == 4) {
-      return typename Lanes<N>::I{t[i[0]], t[i[1]], t[i[2]], t[i[3]]};
-    } else {
-      return typename Lanes<N>::I{t[i[0]], t[i[1]], t[i[2]], t[i[3]], t[i[4]], t[i[5]], t[i[6]], t[i[7]]};
-    }
+  static __attribute__((always_inline)) typename Lanes<N>::I GatherPairs(const uint16_t* t, typename Lanes<N>::I i) {
+    using I = typename Lanes<N>::I;
+    I w;
+    for (int j = 0; j < N; ++j) w[j] = static_cast<int32_t>(Pair(t, i[j]));
+    return w;
   }
-  /// Bilinear footprint of N points on level l (what Bilinear computes per point): the offsets
-  /// of the four texels and the fractions.
+  /// Bilinear footprint of N points on level l (what Bilinear computes per point): the offset of
+  /// the upper left texel (the others at + 1, + stride, + stride + 1) and the fractions.
   template <int N>
   struct alignas(sizeof(typename Lanes<N>::F)) Footprint {  // explicit: see RenderTile's Group
-    typename Lanes<N>::I i00, i01, i10, i11;
+    typename Lanes<N>::I i00;
     typename Lanes<N>::F fx, fy;
   };
   template <int N>
@@ -282,15 +279,7 @@ class Texture {
     const I xi = __builtin_convertvector(uu, I), yi = __builtin_convertvector(vv, I);
     f.fx = uu - __builtin_convertvector(xi, F);
     f.fy = vv - __builtin_convertvector(yi, F);
-    const I xa = (xi - 1) & l.mask, xb = xi & l.mask, ya = (yi - 1) & l.mask, yb = yi & l.mask;
-    const int bwm = (1 << l.bw) - 1, bhm = (1 << l.bh) - 1;
-    const I x0 = ((xa >> l.bw) << (l.bw + l.bh)) | (xa & bwm), x1 = ((xb >> l.bw) << (l.bw + l.bh)) | (xb & bwm);
-    const I r0 = ((ya >> l.bh) << (l.log2n + l.bh)) | ((ya & bhm) << l.bw);
-    const I r1 = ((yb >> l.bh) << (l.log2n + l.bh)) | ((yb & bhm) << l.bw);
-    f.i00 = r0 + x0;
-    f.i01 = r0 + x1;
-    f.i10 = r1 + x0;
-    f.i11 = r1 + x1;
+    f.i00 = ((yi - 1) & l.mask) * l.stride + ((xi - 1) & l.mask);
     return f;
   }
   template <int N>
@@ -321,11 +310,14 @@ class Texture {
   __attribute__((always_inline)) typename Lanes<N>::F BilinearLevelN(const Level& l, typename Lanes<N>::F u,
                                                                      typename Lanes<N>::F v) const {
     using F = typename Lanes<N>::F;
+    using I = typename Lanes<N>::I;
     const Footprint<N> f = FootprintN<N>(l, u, v);
-    const uint16_t* t = l.data;
-    // Gathered as integer vectors (no float stores reloaded as a vector: no store-forwarding stall).
-    const F a = __builtin_convertvector(Gather<N>(t, f.i00), F), b = __builtin_convertvector(Gather<N>(t, f.i01), F);
-    const F c = __builtin_convertvector(Gather<N>(t, f.i10), F), d = __builtin_convertvector(Gather<N>(t, f.i11), F);
+    // Two words per lane, gathered as integer vectors (no float stores reloaded as a vector: no
+    // store-forwarding stall): (a, b) from the upper row, (c, d) from the lower one.
+    const I w0 = GatherPairs<N>(l.data, f.i00), w1 = GatherPairs<N>(l.data + l.stride, f.i00);
+    const I lo16 = I{} + 0xFFFF;
+    const F a = __builtin_convertvector(w0 & lo16, F), b = __builtin_convertvector((w0 >> 16) & lo16, F);
+    const F c = __builtin_convertvector(w1 & lo16, F), d = __builtin_convertvector((w1 >> 16) & lo16, F);
     const F top = a + f.fx * (b - a), bot = c + f.fx * (d - c);
     return lo_ + step_ * (top + f.fy * (bot - top));
   }
