@@ -237,6 +237,59 @@ TEST(TileMask, PreCulledPlanesGiveTheMarkedTilesTheSameCandidates) {
   EXPECT_GT(compared, 50);
 }
 
+TEST(PlaneSpheres, GroupCullsLeaveOutOnlyPlanesTheirOwnCullsLeaveOut) {
+  // Groups of kSphereGroup consecutive planes, each group a cluster of nearby rectangles (as a
+  // street segment's), the clusters scattered around, behind and far in front of the camera. With
+  // the group spheres, CameraPlanes must give exactly the planes of its reference without them
+  // (own spheres only), with and without a tile mask; the same spheres with the group radii shrunk
+  // lose planes, so the group culls are exercised.
+  const RayTable rays = RayTable::Pinhole(160, 120, 100.0, 100.0, 79.5, 59.5);
+  Rng rng(5);
+  Scene scene;
+  for (int g = 0; g < 48; ++g) {
+    const Vec3 lo(rng.Uniform(-20.0, 20.0), rng.Uniform(-6.0, 6.0), rng.Uniform(-10.0, 40.0));
+    const Scene cluster = RandomRects(&rng, kSphereGroup, lo, lo + Vec3(3.0, 3.0, 3.0), 0.3, 2.0);
+    scene.planes.insert(scene.planes.end(), cluster.planes.begin(), cluster.planes.end());
+  }
+  scene.planes.push_back(MakeRect(Vec3(-1.0, -1.0, 5.0), Vec3::UnitX(), Vec3::UnitY(), 2.0, 2.0, 0, "last"));  // a group of one
+  const std::vector<double> spheres = PlaneSpheres(scene);
+  ASSERT_EQ(spheres.size(), PlaneSpheresSize(scene.planes.size()));
+  std::vector<double> shrunk = spheres;
+  for (std::size_t k = 4 * scene.planes.size() + 3; k < shrunk.size(); k += 4) shrunk[k] *= 0.3;
+  const TileGrid grid = TileGrid::Build(rays, 16);
+  TileMask mask;
+  mask.Init(grid);
+  auto ids = [](const std::vector<CameraPlane<float>>& planes) {
+    std::vector<int32_t> v;
+    for (const auto& p : planes) v.push_back(p.plane);
+    return v;
+  };
+  int visible = 0, lost_when_shrunk[2] = {0, 0};  // without, with mask
+  for (int f = 0; f < 48; ++f) {
+    const SE3 T = MakeSE3(Mat3(Eigen::AngleAxisd(0.13 * f, Vec3(0.1, 1.0, 0.1).normalized())), Vec3(0.25 * f - 6.0, 0.0, 0.2 * f));
+    std::vector<char> marked(grid.size());
+    for (auto& m : marked) m = rng.Uniform(0.0, 1.0) < 0.2;
+    mask.Mark(static_cast<int>(grid.size()), [&](int t) { return marked[static_cast<std::size_t>(t)] != 0; });
+    for (const TileMask* m : {static_cast<const TileMask*>(nullptr), static_cast<const TileMask*>(&mask)}) {
+      std::vector<CameraPlane<float>> ref, grouped, wrong;
+      CameraPlanes<float>(scene, T, 1e-3, rays.x_min, rays.x_max, rays.y_min, rays.y_max, &ref, nullptr, PlaneOrder::kScene, m);
+      CameraPlanes<float>(scene, T, 1e-3, rays.x_min, rays.x_max, rays.y_min, rays.y_max, &grouped, &spheres, PlaneOrder::kScene, m);
+      CameraPlanes<float>(scene, T, 1e-3, rays.x_min, rays.x_max, rays.y_min, rays.y_max, &wrong, &shrunk, PlaneOrder::kScene, m);
+      ASSERT_EQ(ids(ref), ids(grouped)) << "frame " << f << (m != nullptr ? " with mask" : "");
+      for (std::size_t i = 0; i < ref.size(); ++i) {
+        ASSERT_EQ(ref[i].zmin, grouped[i].zmin);
+        ASSERT_EQ(ref[i].bx0, grouped[i].bx0);
+        ASSERT_EQ(ref[i].by1, grouped[i].by1);
+      }
+      visible += static_cast<int>(ref.size());
+      lost_when_shrunk[m != nullptr] += static_cast<int>(ref.size() - wrong.size());
+    }
+  }
+  EXPECT_GT(visible, 200);
+  EXPECT_GT(lost_when_shrunk[0], 20);  // the cone cull of groups
+  EXPECT_GT(lost_when_shrunk[1], 20);  // and their mask cull
+}
+
 TEST(PlaneBins, ATileVisitsOnlyThePlanesOfItsBinsAndEveryPlaneItsBoxMeets) {
   // Analytic boxes on a 8 x 6 grid of unit tiles (tile (i, j) = [i, i+1] x [j, j+1]), bins of 2 x 2
   // tiles: a small box inside tile (1, 1) is visited by the tiles of bin (0, 0) only; a box over

@@ -116,12 +116,32 @@ inline Vec3 SphereCentre(const ScenePlane& sp) { return sp.origin + 0.5 * (sp.si
 inline double SphereRadius(const ScenePlane& sp) { return 0.5 * std::hypot(sp.size_u, sp.size_v); }
 }  // namespace
 
+std::size_t PlaneSpheresSize(std::size_t planes) { return 4 * (planes + (planes + kSphereGroup - 1) / kSphereGroup); }
+
 std::vector<double> PlaneSpheres(const Scene& scene) {
+  const std::size_t n = scene.planes.size();
   std::vector<double> s;
-  s.reserve(4 * scene.planes.size());
+  s.reserve(PlaneSpheresSize(n));
   for (const auto& sp : scene.planes) {
     const Vec3 c = SphereCentre(sp);
     s.insert(s.end(), {c.x(), c.y(), c.z(), SphereRadius(sp)});
+  }
+  // Group spheres: centre = middle of the members' centre box, radius = max |c_i - C| + r_i,
+  // inflated past its rounding so that every member sphere lies inside.
+  for (std::size_t g0 = 0; g0 < n; g0 += kSphereGroup) {
+    const std::size_t g1 = std::min(n, g0 + kSphereGroup);
+    Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    for (std::size_t k = g0; k < g1; ++k) {
+      const Vec3 c(s[4 * k], s[4 * k + 1], s[4 * k + 2]);
+      lo = lo.cwiseMin(c);
+      hi = hi.cwiseMax(c);
+    }
+    const Vec3 centre = 0.5 * (lo + hi);
+    double radius = 0.0;
+    for (std::size_t k = g0; k < g1; ++k) {
+      radius = std::max(radius, (Vec3(s[4 * k], s[4 * k + 1], s[4 * k + 2]) - centre).norm() + s[4 * k + 3]);
+    }
+    s.insert(s.end(), {centre.x(), centre.y(), centre.z(), radius * (1.0 + 1e-12) + 1e-9});
   }
   return s;
 }
@@ -130,8 +150,9 @@ template <typename Real>
 void CameraPlanes(const Scene& scene, const SE3& T_world_cam, double z_clip, double bx0, double bx1, double by0,
                   double by1, std::vector<CameraPlane<Real>>* out, const std::vector<double>* spheres,
                   PlaneOrder order, const TileMask* mask) {
-  TSB_ENSURE(spheres == nullptr || spheres->size() == 4 * scene.planes.size(), ConfigError,
-             "plane spheres for {} planes, the scene has {}", spheres->size() / 4, scene.planes.size());
+  TSB_ENSURE(spheres == nullptr || spheres->size() == PlaneSpheresSize(scene.planes.size()), ConfigError,
+             "plane spheres of size {}, the scene's {} planes need {}", spheres->size(), scene.planes.size(),
+             PlaneSpheresSize(scene.planes.size()));
   out->clear();
   const Mat3 Rcw = T_world_cam.linear().transpose();
   const Vec3 c = T_world_cam.translation();
@@ -139,118 +160,137 @@ void CameraPlanes(const Scene& scene, const SE3& T_world_cam, double z_clip, dou
   // Cone around the optical axis that contains every ray (for a cheap bounding-sphere cull).
   const double tan_max = std::hypot(std::max(std::abs(bx0), std::abs(bx1)), std::max(std::abs(by0), std::abs(by1)));
   const double cos_max = 1.0 / std::sqrt(1.0 + tan_max * tan_max), sin_max = tan_max * cos_max;
-  for (std::size_t k = 0; k < scene.planes.size(); ++k) {
-    const ScenePlane& sp = scene.planes[k];
-    {
-      Vec3 centre;
-      double radius;
-      if (spheres != nullptr) {
-        const double* q = spheres->data() + 4 * k;
-        centre = Vec3(q[0], q[1], q[2]) - c;
-        radius = q[3];
-      } else {
-        centre = SphereCentre(sp) - c;
-        radius = SphereRadius(sp);
+  // Sphere culls (centre relative to the camera centre, world axes). A plane's sphere uses slack 0.
+  // A group's sphere contains its members' spheres, and both tests are monotone in the sphere
+  // (the cone distance below is 1-Lipschitz in the centre; a sub-cube projects into a sub-box with
+  // a smaller pad), so a group culled with a slack that covers the rounding of the two evaluations
+  // has every member culled by its own test: skipping the group changes no output.
+  // Outside the cone (angle to the axis > max ray angle + the sphere's angular radius): distance
+  // from the cone's surface = along sin - across cos (negative inside).
+  auto outside_cone = [&](const Vec3& centre, double radius, double slack) {
+    const double along = centre.dot(view);
+    const double across = (centre - along * view).norm();
+    return across * cos_max - along * sin_max > radius + slack;
+  };
+  // The sphere in camera axes: every point has z in [cz - r, cz + r] and x in [cx - r, cx + r]
+  // (likewise y), so with cz - r > z_clip its projection x / z lies between the corner ratios (x / z
+  // is monotone in x and in z). Padded by far more than the float box's 1e-5 and the rounding of
+  // the corners, the box contains the plane's box: a plane outside every marked bin cannot meet a
+  // marked tile.
+  auto off_mask = [&](const Vec3& centre, double radius, double slack) {
+    if (mask == nullptr) return false;
+    const Vec3 cc = Rcw * centre;
+    const double z0 = cc.z() - radius, z1 = cc.z() + radius;
+    if (!(z0 > std::max(z_clip, 1e-3 * radius) + slack)) return false;
+    const double xa = cc.x() - radius, xb = cc.x() + radius, ya = cc.y() - radius, yb = cc.y() + radius;
+    const double pad = 1e-4;
+    const double mx0 = std::min(xa / z0, xa / z1), mx1 = std::max(xb / z0, xb / z1);
+    const double my0 = std::min(ya / z0, ya / z1), my1 = std::max(yb / z0, yb / z1);
+    const double ax = 1.0 + std::max(std::abs(mx0), std::abs(mx1)), ay = 1.0 + std::max(std::abs(my0), std::abs(my1));
+    const double px = pad * ax + (slack > 0.0 ? 1e-9 * ax : 0.0);
+    const double py = pad * ay + (slack > 0.0 ? 1e-9 * ay : 0.0);
+    return !mask->Any(mx0 - px, mx1 + px, my0 - py, my1 + py);
+  };
+  const std::size_t nplanes = scene.planes.size();
+  for (std::size_t g0 = 0; g0 < nplanes; g0 += kSphereGroup) {
+    const std::size_t g1 = std::min(nplanes, g0 + kSphereGroup);
+    if (spheres != nullptr && g1 - g0 > 1) {
+      const double* q = spheres->data() + 4 * (nplanes + g0 / kSphereGroup);
+      const Vec3 centre = Vec3(q[0], q[1], q[2]) - c;
+      const double slack = 1e-6 * (1.0 + centre.norm() + q[3]);
+      if (outside_cone(centre, q[3], slack) || off_mask(centre, q[3], slack)) continue;
+    }
+    for (std::size_t k = g0; k < g1; ++k) {
+      const ScenePlane& sp = scene.planes[k];
+      {
+        Vec3 centre;
+        double radius;
+        if (spheres != nullptr) {
+          const double* q = spheres->data() + 4 * k;
+          centre = Vec3(q[0], q[1], q[2]) - c;
+          radius = q[3];
+        } else {
+          centre = SphereCentre(sp) - c;
+          radius = SphereRadius(sp);
+        }
+        if (outside_cone(centre, radius, 0.0) || off_mask(centre, radius, 0.0)) continue;
       }
-      const double along = centre.dot(view);
-      const double across = (centre - along * view).norm();
-      // Outside the cone (angle to the axis > max ray angle + the sphere's angular radius):
-      // distance from the cone's surface = along sin - across cos (negative inside).
-      if (across * cos_max - along * sin_max > radius) continue;
-      if (mask != nullptr) {
-        // The sphere in camera axes: every point has z in [cz - r, cz + r] and x in [cx - r, cx + r]
-        // (likewise y), so with cz - r > z_clip its projection x / z lies between the corner ratios
-        // (x / z is monotone in x and in z). Padded by far more than the float box's 1e-5 and the
-        // rounding of the corners, the box contains the plane's box: a plane outside every marked
-        // bin cannot meet a marked tile.
-        const Vec3 cc = Rcw * centre;
-        const double z0 = cc.z() - radius, z1 = cc.z() + radius;
-        if (z0 > std::max(z_clip, 1e-3 * radius)) {
-          const double xa = cc.x() - radius, xb = cc.x() + radius, ya = cc.y() - radius, yb = cc.y() + radius;
-          const double pad = 1e-4;
-          const double mx0 = std::min(xa / z0, xa / z1), mx1 = std::max(xb / z0, xb / z1);
-          const double my0 = std::min(ya / z0, ya / z1), my1 = std::max(yb / z0, yb / z1);
-          const double px = pad * (1.0 + std::max(std::abs(mx0), std::abs(mx1)));
-          const double py = pad * (1.0 + std::max(std::abs(my0), std::abs(my1)));
-          if (!mask->Any(mx0 - px, mx1 + px, my0 - py, my1 + py)) continue;
+      const Vec3 o = Rcw * (sp.origin - c);
+      const Vec3 eu = Rcw * sp.axis_u, ev = Rcw * sp.axis_v;
+      const Vec3 n = eu.cross(ev);
+      // n . o summed as Eigen's 2-lane dot does, (x + y) + z, but from scalars: n is built in scalars,
+      // and its packet reload after the stores stalled store forwarding.
+      const double d = (n.x() * o.x() + n.y() * o.y()) + n.z() * o.z();
+      if (std::abs(d) < 1e-9) continue;  // the camera lies in the plane: no ray hits it
+      // Clip the rectangle against z >= z_clip (Sutherland-Hodgman, one plane).
+      const Vec3 corners[4] = {o, o + sp.size_u * eu, o + sp.size_u * eu + sp.size_v * ev, o + sp.size_v * ev};
+      Vec3 poly[8];
+      int np = 0;
+      for (int i = 0; i < 4; ++i) {
+        const Vec3& a = corners[i];
+        const Vec3& b = corners[(i + 1) % 4];
+        const bool ina = a.z() >= z_clip, inb = b.z() >= z_clip;
+        if (ina) poly[np++] = a;
+        if (ina != inb) {
+          const double s = (z_clip - a.z()) / (b.z() - a.z());
+          poly[np++] = a + s * (b - a);
         }
       }
-    }
-    const Vec3 o = Rcw * (sp.origin - c);
-    const Vec3 eu = Rcw * sp.axis_u, ev = Rcw * sp.axis_v;
-    const Vec3 n = eu.cross(ev);
-    // n . o summed as Eigen's 2-lane dot does, (x + y) + z, but from scalars: n is built in scalars,
-    // and its packet reload after the stores stalled store forwarding.
-    const double d = (n.x() * o.x() + n.y() * o.y()) + n.z() * o.z();
-    if (std::abs(d) < 1e-9) continue;  // the camera lies in the plane: no ray hits it
-    // Clip the rectangle against z >= z_clip (Sutherland-Hodgman, one plane).
-    const Vec3 corners[4] = {o, o + sp.size_u * eu, o + sp.size_u * eu + sp.size_v * ev, o + sp.size_v * ev};
-    Vec3 poly[8];
-    int np = 0;
-    for (int i = 0; i < 4; ++i) {
-      const Vec3& a = corners[i];
-      const Vec3& b = corners[(i + 1) % 4];
-      const bool ina = a.z() >= z_clip, inb = b.z() >= z_clip;
-      if (ina) poly[np++] = a;
-      if (ina != inb) {
-        const double s = (z_clip - a.z()) / (b.z() - a.z());
-        poly[np++] = a + s * (b - a);
-      }
-    }
-    if (np < 3) continue;
-    double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300, zmin = 1e300;
-    double qx[8], qy[8];  // the projected polygon
-    for (int i = 0; i < np; ++i) {
-      const double px = poly[i].x() / poly[i].z(), py = poly[i].y() / poly[i].z();
-      qx[i] = px;
-      qy[i] = py;
-      x0 = std::min(x0, px);
-      x1 = std::max(x1, px);
-      y0 = std::min(y0, py);
-      y1 = std::max(y1, py);
-      zmin = std::min(zmin, poly[i].z());
-    }
-    if (x1 < bx0 || x0 > bx1 || y1 < by0 || y0 > by1) continue;
-    CameraPlane<Real>& p = out->emplace_back();
-    p.nx = static_cast<Real>(n.x());
-    p.ny = static_cast<Real>(n.y());
-    p.nz = static_cast<Real>(n.z());
-    p.d = static_cast<Real>(d);
-    p.ux = static_cast<Real>(eu.x());
-    p.uy = static_cast<Real>(eu.y());
-    p.uz = static_cast<Real>(eu.z());
-    p.ou = static_cast<Real>(o.dot(eu));
-    p.vx = static_cast<Real>(ev.x());
-    p.vy = static_cast<Real>(ev.y());
-    p.vz = static_cast<Real>(ev.z());
-    p.ov = static_cast<Real>(o.dot(ev));
-    p.su = static_cast<Real>(sp.size_u);
-    p.sv = static_cast<Real>(sp.size_v);
-    // Float planes: widen the culling data by a rounding margin so no hit is lost.
-    const double eps = std::is_same<Real, float>::value ? 1e-5 : 0.0;
-    p.zmin = static_cast<Real>(zmin * (1.0 - eps));
-    p.bx0 = static_cast<Real>(x0 - eps);
-    p.bx1 = static_cast<Real>(x1 + eps);
-    p.by0 = static_cast<Real>(y0 - eps);
-    p.by1 = static_cast<Real>(y1 + eps);
-    p.plane = static_cast<int32_t>(k);
-    // Projected polygon, counter-clockwise (TileCandidates tests its edges with an outward
-    // margin; moving vertices instead is wrong for clipped polygons with far-away vertices).
-    double area = 0.0;
-    for (int i = 0; i < np; ++i) {
-      const int j = i + 1 == np ? 0 : i + 1;
-      area += qx[i] * qy[j] - qx[j] * qy[i];
-    }
-    const double span = std::max(x1 - x0, y1 - y0);
-    if (std::abs(area) > 1e-6 * span * span && np <= 8) {
+      if (np < 3) continue;
+      double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300, zmin = 1e300;
+      double qx[8], qy[8];  // the projected polygon
       for (int i = 0; i < np; ++i) {
-        const int j = area > 0 ? i : np - 1 - i;
-        p.px[i] = static_cast<float>(qx[j]);
-        p.py[i] = static_cast<float>(qy[j]);
+        const double px = poly[i].x() / poly[i].z(), py = poly[i].y() / poly[i].z();
+        qx[i] = px;
+        qy[i] = py;
+        x0 = std::min(x0, px);
+        x1 = std::max(x1, px);
+        y0 = std::min(y0, py);
+        y1 = std::max(y1, py);
+        zmin = std::min(zmin, poly[i].z());
       }
-      p.npoly = np;
-    } else {
-      p.npoly = 0;
+      if (x1 < bx0 || x0 > bx1 || y1 < by0 || y0 > by1) continue;
+      CameraPlane<Real>& p = out->emplace_back();
+      p.nx = static_cast<Real>(n.x());
+      p.ny = static_cast<Real>(n.y());
+      p.nz = static_cast<Real>(n.z());
+      p.d = static_cast<Real>(d);
+      p.ux = static_cast<Real>(eu.x());
+      p.uy = static_cast<Real>(eu.y());
+      p.uz = static_cast<Real>(eu.z());
+      p.ou = static_cast<Real>(o.dot(eu));
+      p.vx = static_cast<Real>(ev.x());
+      p.vy = static_cast<Real>(ev.y());
+      p.vz = static_cast<Real>(ev.z());
+      p.ov = static_cast<Real>(o.dot(ev));
+      p.su = static_cast<Real>(sp.size_u);
+      p.sv = static_cast<Real>(sp.size_v);
+      // Float planes: widen the culling data by a rounding margin so no hit is lost.
+      const double eps = std::is_same<Real, float>::value ? 1e-5 : 0.0;
+      p.zmin = static_cast<Real>(zmin * (1.0 - eps));
+      p.bx0 = static_cast<Real>(x0 - eps);
+      p.bx1 = static_cast<Real>(x1 + eps);
+      p.by0 = static_cast<Real>(y0 - eps);
+      p.by1 = static_cast<Real>(y1 + eps);
+      p.plane = static_cast<int32_t>(k);
+      // Projected polygon, counter-clockwise (TileCandidates tests its edges with an outward
+      // margin; moving vertices instead is wrong for clipped polygons with far-away vertices).
+      double area = 0.0;
+      for (int i = 0; i < np; ++i) {
+        const int j = i + 1 == np ? 0 : i + 1;
+        area += qx[i] * qy[j] - qx[j] * qy[i];
+      }
+      const double span = std::max(x1 - x0, y1 - y0);
+      if (std::abs(area) > 1e-6 * span * span && np <= 8) {
+        for (int i = 0; i < np; ++i) {
+          const int j = area > 0 ? i : np - 1 - i;
+          p.px[i] = static_cast<float>(qx[j]);
+          p.py[i] = static_cast<float>(qy[j]);
+        }
+        p.npoly = np;
+      } else {
+        p.npoly = 0;
+      }
     }
   }
   if (order == PlaneOrder::kScene) {

@@ -393,7 +393,9 @@ enum class PlaneOrder { kByDepth, kScene };
 /// projects into a box (padded beyond the plane's float box) that meets no marked bin is left out:
 /// the output then serves the marked tiles only (their candidate lists are unchanged).
 /// `spheres` (optional, from PlaneSpheres(scene)) holds each plane's bounding sphere for the
-/// cull, precomputed: the same values as computed inside.
+/// cull, precomputed (the same values as computed inside), and the group spheres: a group whose
+/// sphere is culled is skipped as a whole, which leaves out only planes that their own cull leaves
+/// out (the output is the same as without groups).
 template <typename Real>
 void CameraPlanes(const Scene& scene, const SE3& T_world_cam, double z_clip, double bx0, double bx1, double by0,
                   double by1, std::vector<CameraPlane<Real>>* out, const std::vector<double>* spheres = nullptr,
@@ -413,8 +415,13 @@ inline void SortCandidates(const Real* zmin, int32_t* cand, int n) {
   }
 }
 
-/// Bounding sphere of every plane (centre x, y, z and radius at 4 k .. 4 k + 3) for CameraPlanes.
+/// Planes per group sphere of PlaneSpheres (consecutive scene planes, e.g. one street segment).
+inline constexpr int kSphereGroup = 8;
+/// Bounding sphere of every plane (centre x, y, z and radius at 4 k .. 4 k + 3), then one sphere
+/// containing the spheres of each group of kSphereGroup consecutive planes (group g at
+/// 4 (P + g) .. 4 (P + g) + 3, P planes), for CameraPlanes' culls. Size PlaneSpheresSize(P).
 std::vector<double> PlaneSpheres(const Scene& scene);
+std::size_t PlaneSpheresSize(std::size_t planes);
 
 /// Nearest hit of ray (rx, ry, 1) among `planes` (sorted by zmin). Returns the plane's position
 /// in `planes` or -1; *z = depth, (*u, *v) in-plane coordinates, *den = n . r.
