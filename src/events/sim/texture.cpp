@@ -183,7 +183,8 @@ void Texture::Index() {
   lv_.clear();
   for (std::size_t k = 0; k < levels_.size(); ++k) {
     const int nk = n_ >> k;
-    lv_.push_back(Level{levels_[k].data(), nk, nk - 1, static_cast<float>(std::ldexp(1.0, -static_cast<int>(k))), nk + 1});
+    lv_.push_back(Level{levels_[k].data(), nk, nk - 1, static_cast<float>(std::ldexp(1.0, -static_cast<int>(k))), nk + 1,
+                        log2n_ - static_cast<int>(k)});
   }
   top_ = static_cast<float>(levels_.size()) - 1.0f;
   mean_ = levels_.empty() ? 0.0f : lo_ + step_ * static_cast<float>(levels_.back()[0]);

@@ -224,6 +224,7 @@ class Texture {
     int mask;     // n - 1
     float scale;  // level-0 texel units -> level texels
     int stride;   // n + 1
+    int log2n;
   };
   static std::size_t Offset(int n, int x, int y) { return static_cast<std::size_t>(y) * (n + 1) + x; }
   /// The word of texels i and i + 1 (little endian: texel i in the low half).
@@ -279,7 +280,8 @@ class Texture {
     const I xi = __builtin_convertvector(uu, I), yi = __builtin_convertvector(vv, I);
     f.fx = uu - __builtin_convertvector(xi, F);
     f.fy = vv - __builtin_convertvector(yi, F);
-    f.i00 = ((yi - 1) & l.mask) * l.stride + ((xi - 1) & l.mask);
+    const I y0 = (yi - 1) & l.mask;
+    f.i00 = ((y0 << l.log2n) + y0) + ((xi - 1) & l.mask);  // y0 * stride, stride = 2^log2n + 1
     return f;
   }
   template <int N>
