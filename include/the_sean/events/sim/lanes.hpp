@@ -31,15 +31,17 @@ struct Lanes<8> {
   using I = v8i;
 };
 
-/// Sign bits of the lanes of a comparison mask (lane j true = bit j): movmskps per 128-bit half.
+/// Sign bits of the lanes of a comparison mask (lane j true = bit j): movmskps (vmovmskps for eight lanes).
 template <class I>
 __attribute__((always_inline)) inline int LaneBits(I m) {
   if constexpr (sizeof(I) == 16) {
     return __builtin_ia32_movmskps(reinterpret_cast<v4f>(m));
   } else {
-    const v4i lo = __builtin_shufflevector(m, m, 0, 1, 2, 3), hi = __builtin_shufflevector(m, m, 4, 5, 6, 7);
-    return __builtin_ia32_movmskps(reinterpret_cast<v4f>(lo)) |
-           (__builtin_ia32_movmskps(reinterpret_cast<v4f>(hi)) << 4);
+    // One vmovmskps of the 256-bit register (eight-lane code runs inside target("avx2") functions
+    // only; inline assembly because the builtin would need the avx target on this template too).
+    int bits;
+    __asm__("vmovmskps %1, %0" : "=r"(bits) : "x"(m));
+    return bits;
   }
 }
 /// Some / every lane of a comparison mask (-1 or 0 per lane) true.
