@@ -16,6 +16,7 @@
 #include "the_sean/util/interrupt.hpp"
 #include "the_sean/util/log.hpp"
 #include "the_sean/util/parse.hpp"
+#include "the_sean/util/radix_select.hpp"
 #include "the_sean/util/rng.hpp"
 #include "the_sean/util/thread_pool.hpp"
 #include "the_sean/util/time.hpp"
@@ -641,33 +642,45 @@ TwinResult SimulateTwin(const TwinOptions& options, const std::string& out_dir) 
   WriteTum(JoinPath(out_dir, "groundtruth.txt"), gt);
   if (p.format == TwinFormat::kMvsec) WriteMvsecGt(JoinPath(out_dir, p.sequence_name + "_gt.hdf5"), gt);
   WriteFileAtomic(JoinPath(out_dir, kKnotsFile), s.knots_text);
-  // Disparity range from the rectified ground truth (every 100 ms, every 2nd pixel).
+  // Disparity range from the rectified ground truth (every 100 ms, every 2nd pixel): exact order
+  // statistics by radix selection over passes that render the same depth maps again, so memory
+  // does not grow with the span (SelectRanks).
   {
     const RayTable rect = RectRays(s.rig);
     const double fb = s.rig.FocalBaseline();
     const SE3 T_left_rect = s.rig.T_left_rectleft();
-    std::vector<double> disp;
     res.depth_min_m = std::numeric_limits<double>::infinity();
-    for (int64_t t = s.s0; t <= s.s1; t += 100 * kNsPerMs) {
+    double dmin = std::numeric_limits<double>::infinity(), dmax = -dmin;
+    auto disparities = [&](auto&& f) {
       cv::Mat depth;
-      RectDepth(s.scene, rect, s.spline.Pose(t) * T_left_rect, &depth, nullptr, fb, &pool);
-      for (int y = 0; y < depth.rows; y += 2) {
-        for (int x = 0; x < depth.cols; x += 2) {
-          const double z = depth.at<double>(y, x);
-          if (z <= 0.0) continue;
-          disp.push_back(fb / z);
-          res.depth_min_m = std::min(res.depth_min_m, z);
-          res.depth_max_m = std::max(res.depth_max_m, z);
+      for (int64_t t = s.s0; t <= s.s1; t += 100 * kNsPerMs) {
+        RectDepth(s.scene, rect, s.spline.Pose(t) * T_left_rect, &depth, nullptr, fb, &pool);
+        for (int y = 0; y < depth.rows; y += 2) {
+          for (int x = 0; x < depth.cols; x += 2) {
+            const double z = depth.at<double>(y, x);
+            if (z <= 0.0) continue;
+            const double d = fb / z;
+            res.depth_min_m = std::min(res.depth_min_m, z);  // the same on every pass
+            res.depth_max_m = std::max(res.depth_max_m, z);
+            dmin = std::min(dmin, d);
+            dmax = std::max(dmax, d);
+            f(d);
+          }
         }
       }
-    }
-    std::sort(disp.begin(), disp.end());
-    if (!disp.empty()) {
-      res.disparity_min = disp.front();
-      res.disparity_max = disp.back();
-      res.disparity_p01 = disp[static_cast<std::size_t>(0.01 * (disp.size() - 1))];
-      res.disparity_median = disp[disp.size() / 2];
-      res.disparity_p99 = disp[static_cast<std::size_t>(0.99 * (disp.size() - 1))];
+    };
+    // Ranks of the sorted samples: p01 = [0.01 (n - 1)], median = [n / 2], p99 = [0.99 (n - 1)].
+    const RankSelection sel = SelectRanks(disparities, [](uint64_t n) {
+      if (n == 0) return std::vector<uint64_t>{};
+      return std::vector<uint64_t>{static_cast<uint64_t>(0.01 * static_cast<double>(n - 1)), n / 2,
+                                   static_cast<uint64_t>(0.99 * static_cast<double>(n - 1))};
+    });
+    if (sel.count > 0) {
+      res.disparity_min = dmin;
+      res.disparity_max = dmax;
+      res.disparity_p01 = sel.values[0];
+      res.disparity_median = sel.values[1];
+      res.disparity_p99 = sel.values[2];
     }
   }
   res.generation_s = NsToSec(WallNs() - wall0);
