@@ -192,105 +192,105 @@ void CameraPlanes(const Scene& scene, const SE3& T_world_cam, double z_clip, dou
     return !mask->Any(mx0 - px, mx1 + px, my0 - py, my1 + py);
   };
   const std::size_t nplanes = scene.planes.size();
-  for (std::size_t g0 = 0; g0 < nplanes; g0 += kSphereGroup) {
-    const std::size_t g1 = std::min(nplanes, g0 + kSphereGroup);
-    if (spheres != nullptr && g1 - g0 > 1) {
-      const double* q = spheres->data() + 4 * (nplanes + g0 / kSphereGroup);
+  for (std::size_t k = 0; k < nplanes; ++k) {
+    const ScenePlane& sp = scene.planes[k];
+    if (spheres != nullptr && k % kSphereGroup == 0 && k + 1 < nplanes) {  // a group of two or more
+      const double* q = spheres->data() + 4 * (nplanes + k / kSphereGroup);
       const Vec3 centre = Vec3(q[0], q[1], q[2]) - c;
       const double slack = 1e-6 * (1.0 + centre.norm() + q[3]);
-      if (outside_cone(centre, q[3], slack) || off_mask(centre, q[3], slack)) continue;
+      if (outside_cone(centre, q[3], slack) || off_mask(centre, q[3], slack)) {
+        k = std::min(nplanes, k + kSphereGroup) - 1;  // past the group's last plane
+        continue;
+      }
     }
-    for (std::size_t k = g0; k < g1; ++k) {
-      const ScenePlane& sp = scene.planes[k];
-      {
-        Vec3 centre;
-        double radius;
-        if (spheres != nullptr) {
-          const double* q = spheres->data() + 4 * k;
-          centre = Vec3(q[0], q[1], q[2]) - c;
-          radius = q[3];
-        } else {
-          centre = SphereCentre(sp) - c;
-          radius = SphereRadius(sp);
-        }
-        if (outside_cone(centre, radius, 0.0) || off_mask(centre, radius, 0.0)) continue;
-      }
-      const Vec3 o = Rcw * (sp.origin - c);
-      const Vec3 eu = Rcw * sp.axis_u, ev = Rcw * sp.axis_v;
-      const Vec3 n = eu.cross(ev);
-      // n . o summed as Eigen's 2-lane dot does, (x + y) + z, but from scalars: n is built in scalars,
-      // and its packet reload after the stores stalled store forwarding.
-      const double d = (n.x() * o.x() + n.y() * o.y()) + n.z() * o.z();
-      if (std::abs(d) < 1e-9) continue;  // the camera lies in the plane: no ray hits it
-      // Clip the rectangle against z >= z_clip (Sutherland-Hodgman, one plane).
-      const Vec3 corners[4] = {o, o + sp.size_u * eu, o + sp.size_u * eu + sp.size_v * ev, o + sp.size_v * ev};
-      Vec3 poly[8];
-      int np = 0;
-      for (int i = 0; i < 4; ++i) {
-        const Vec3& a = corners[i];
-        const Vec3& b = corners[(i + 1) % 4];
-        const bool ina = a.z() >= z_clip, inb = b.z() >= z_clip;
-        if (ina) poly[np++] = a;
-        if (ina != inb) {
-          const double s = (z_clip - a.z()) / (b.z() - a.z());
-          poly[np++] = a + s * (b - a);
-        }
-      }
-      if (np < 3) continue;
-      double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300, zmin = 1e300;
-      double qx[8], qy[8];  // the projected polygon
-      for (int i = 0; i < np; ++i) {
-        const double px = poly[i].x() / poly[i].z(), py = poly[i].y() / poly[i].z();
-        qx[i] = px;
-        qy[i] = py;
-        x0 = std::min(x0, px);
-        x1 = std::max(x1, px);
-        y0 = std::min(y0, py);
-        y1 = std::max(y1, py);
-        zmin = std::min(zmin, poly[i].z());
-      }
-      if (x1 < bx0 || x0 > bx1 || y1 < by0 || y0 > by1) continue;
-      CameraPlane<Real>& p = out->emplace_back();
-      p.nx = static_cast<Real>(n.x());
-      p.ny = static_cast<Real>(n.y());
-      p.nz = static_cast<Real>(n.z());
-      p.d = static_cast<Real>(d);
-      p.ux = static_cast<Real>(eu.x());
-      p.uy = static_cast<Real>(eu.y());
-      p.uz = static_cast<Real>(eu.z());
-      p.ou = static_cast<Real>(o.dot(eu));
-      p.vx = static_cast<Real>(ev.x());
-      p.vy = static_cast<Real>(ev.y());
-      p.vz = static_cast<Real>(ev.z());
-      p.ov = static_cast<Real>(o.dot(ev));
-      p.su = static_cast<Real>(sp.size_u);
-      p.sv = static_cast<Real>(sp.size_v);
-      // Float planes: widen the culling data by a rounding margin so no hit is lost.
-      const double eps = std::is_same<Real, float>::value ? 1e-5 : 0.0;
-      p.zmin = static_cast<Real>(zmin * (1.0 - eps));
-      p.bx0 = static_cast<Real>(x0 - eps);
-      p.bx1 = static_cast<Real>(x1 + eps);
-      p.by0 = static_cast<Real>(y0 - eps);
-      p.by1 = static_cast<Real>(y1 + eps);
-      p.plane = static_cast<int32_t>(k);
-      // Projected polygon, counter-clockwise (TileCandidates tests its edges with an outward
-      // margin; moving vertices instead is wrong for clipped polygons with far-away vertices).
-      double area = 0.0;
-      for (int i = 0; i < np; ++i) {
-        const int j = i + 1 == np ? 0 : i + 1;
-        area += qx[i] * qy[j] - qx[j] * qy[i];
-      }
-      const double span = std::max(x1 - x0, y1 - y0);
-      if (std::abs(area) > 1e-6 * span * span && np <= 8) {
-        for (int i = 0; i < np; ++i) {
-          const int j = area > 0 ? i : np - 1 - i;
-          p.px[i] = static_cast<float>(qx[j]);
-          p.py[i] = static_cast<float>(qy[j]);
-        }
-        p.npoly = np;
+    {
+      Vec3 centre;
+      double radius;
+      if (spheres != nullptr) {
+        const double* q = spheres->data() + 4 * k;
+        centre = Vec3(q[0], q[1], q[2]) - c;
+        radius = q[3];
       } else {
-        p.npoly = 0;
+        centre = SphereCentre(sp) - c;
+        radius = SphereRadius(sp);
       }
+      if (outside_cone(centre, radius, 0.0) || off_mask(centre, radius, 0.0)) continue;
+    }
+    const Vec3 o = Rcw * (sp.origin - c);
+    const Vec3 eu = Rcw * sp.axis_u, ev = Rcw * sp.axis_v;
+    const Vec3 n = eu.cross(ev);
+    // n . o summed as Eigen's 2-lane dot does, (x + y) + z, but from scalars: n is built in scalars,
+    // and its packet reload after the stores stalled store forwarding.
+    const double d = (n.x() * o.x() + n.y() * o.y()) + n.z() * o.z();
+    if (std::abs(d) < 1e-9) continue;  // the camera lies in the plane: no ray hits it
+    // Clip the rectangle against z >= z_clip (Sutherland-Hodgman, one plane).
+    const Vec3 corners[4] = {o, o + sp.size_u * eu, o + sp.size_u * eu + sp.size_v * ev, o + sp.size_v * ev};
+    Vec3 poly[8];
+    int np = 0;
+    for (int i = 0; i < 4; ++i) {
+      const Vec3& a = corners[i];
+      const Vec3& b = corners[(i + 1) % 4];
+      const bool ina = a.z() >= z_clip, inb = b.z() >= z_clip;
+      if (ina) poly[np++] = a;
+      if (ina != inb) {
+        const double s = (z_clip - a.z()) / (b.z() - a.z());
+        poly[np++] = a + s * (b - a);
+      }
+    }
+    if (np < 3) continue;
+    double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300, zmin = 1e300;
+    double qx[8], qy[8];  // the projected polygon
+    for (int i = 0; i < np; ++i) {
+      const double px = poly[i].x() / poly[i].z(), py = poly[i].y() / poly[i].z();
+      qx[i] = px;
+      qy[i] = py;
+      x0 = std::min(x0, px);
+      x1 = std::max(x1, px);
+      y0 = std::min(y0, py);
+      y1 = std::max(y1, py);
+      zmin = std::min(zmin, poly[i].z());
+    }
+    if (x1 < bx0 || x0 > bx1 || y1 < by0 || y0 > by1) continue;
+    CameraPlane<Real>& p = out->emplace_back();
+    p.nx = static_cast<Real>(n.x());
+    p.ny = static_cast<Real>(n.y());
+    p.nz = static_cast<Real>(n.z());
+    p.d = static_cast<Real>(d);
+    p.ux = static_cast<Real>(eu.x());
+    p.uy = static_cast<Real>(eu.y());
+    p.uz = static_cast<Real>(eu.z());
+    p.ou = static_cast<Real>(o.dot(eu));
+    p.vx = static_cast<Real>(ev.x());
+    p.vy = static_cast<Real>(ev.y());
+    p.vz = static_cast<Real>(ev.z());
+    p.ov = static_cast<Real>(o.dot(ev));
+    p.su = static_cast<Real>(sp.size_u);
+    p.sv = static_cast<Real>(sp.size_v);
+    // Float planes: widen the culling data by a rounding margin so no hit is lost.
+    const double eps = std::is_same<Real, float>::value ? 1e-5 : 0.0;
+    p.zmin = static_cast<Real>(zmin * (1.0 - eps));
+    p.bx0 = static_cast<Real>(x0 - eps);
+    p.bx1 = static_cast<Real>(x1 + eps);
+    p.by0 = static_cast<Real>(y0 - eps);
+    p.by1 = static_cast<Real>(y1 + eps);
+    p.plane = static_cast<int32_t>(k);
+    // Projected polygon, counter-clockwise (TileCandidates tests its edges with an outward
+    // margin; moving vertices instead is wrong for clipped polygons with far-away vertices).
+    double area = 0.0;
+    for (int i = 0; i < np; ++i) {
+      const int j = i + 1 == np ? 0 : i + 1;
+      area += qx[i] * qy[j] - qx[j] * qy[i];
+    }
+    const double span = std::max(x1 - x0, y1 - y0);
+    if (std::abs(area) > 1e-6 * span * span && np <= 8) {
+      for (int i = 0; i < np; ++i) {
+        const int j = area > 0 ? i : np - 1 - i;
+        p.px[i] = static_cast<float>(qx[j]);
+        p.py[i] = static_cast<float>(qy[j]);
+      }
+      p.npoly = np;
+    } else {
+      p.npoly = 0;
     }
   }
   if (order == PlaneOrder::kScene) {

@@ -225,6 +225,9 @@ class Texture {
     float scale;  // level-0 texel units -> level texels
     int stride;   // n + 1
     int log2n;
+    /// Offset of the upper left texel (x0, y0) = (xi - 1, yi - 1) mod n of the footprint whose
+    /// shifted coordinates truncate to (xi, yi); the others are at + 1, + stride, + stride + 1.
+    int Corner(int xi, int yi) const { return ((yi - 1) & mask) * stride + ((xi - 1) & mask); }
   };
   static std::size_t Offset(int n, int x, int y) { return static_cast<std::size_t>(y) * (n + 1) + x; }
   /// The word of texels i and i + 1 (little endian: texel i in the low half).
@@ -239,7 +242,7 @@ class Texture {
     vv += 0.5f;
     const int xi = static_cast<int>(uu), yi = static_cast<int>(vv);
     const float fx = uu - static_cast<float>(xi), fy = vv - static_cast<float>(yi);
-    const int i = ((yi - 1) & l.mask) * l.stride + ((xi - 1) & l.mask);  // texel (x0, y0); x1 = x0 + 1, y1 = y0 + 1
+    const int i = l.Corner(xi, yi);
     const uint16_t* t = l.data;
     const float a = t[i], b = t[i + 1], c = t[i + l.stride], d = t[i + l.stride + 1];
     const float top = a + fx * (b - a), bot = c + fx * (d - c);
@@ -249,7 +252,7 @@ class Texture {
     uu += 0.5f;
     vv += 0.5f;
     const int xi = static_cast<int>(uu), yi = static_cast<int>(vv);
-    const int i = ((yi - 1) & l.mask) * l.stride + ((xi - 1) & l.mask);
+    const int i = l.Corner(xi, yi);
     __builtin_prefetch(l.data + i, 0, 2);
     __builtin_prefetch(l.data + i + l.stride + 1, 0, 2);
   }
@@ -281,7 +284,7 @@ class Texture {
     f.fx = uu - __builtin_convertvector(xi, F);
     f.fy = vv - __builtin_convertvector(yi, F);
     const I y0 = (yi - 1) & l.mask;
-    f.i00 = ((y0 << l.log2n) + y0) + ((xi - 1) & l.mask);  // y0 * stride, stride = 2^log2n + 1
+    f.i00 = ((y0 << l.log2n) + y0) + ((xi - 1) & l.mask);  // Level::Corner, y0 * stride by shift and add
     return f;
   }
   template <int N>
