@@ -10,7 +10,12 @@ Usage: /usr/bin/python3 -B results/twins-final/speed_corr.py [--window-s 1.0] [-
        [--variants V ...] [--voluntary K]   (defaults: this directory's runs.csv, the four headline
        variants; --voluntary K counts only the maps the agent decided itself, i.e. drops the maps
        decided after >= K idle ticks, which trigger.sean.max_idle_ticks_map = K forces, as
-       results/sean/tune3/forced.py)
+       results/sean/tune3/forced.py; --skip-s S drops the first S seconds of decision ticks of every
+       run, e.g. 1.3 = SEAN's exploration (epsilon 0.8 -> 0.01 over the first 0.79 s) plus half the
+       sliding window, so that no window holds a random exploration action; --activity adds the
+       correlations with the event activity N_e that SEAN sees, corr(speed, N_e), corr(angular speed,
+       N_e) and corr(N_e, MTR / TTR),
+       tsb.plots.rate_correlations)
 """
 import argparse
 import collections
@@ -23,48 +28,46 @@ import numpy as np
 here = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(here, "..", "..", "scripts"))
 from tsb import tum  # noqa: E402
-from tsb.plots import forced_maps, sliding_rate  # noqa: E402
+from tsb.csvio import read_decisions  # noqa: E402
+from tsb.plots import forced_maps, rate_correlations  # noqa: E402
 
 ap = argparse.ArgumentParser()
 ap.add_argument("--window-s", type=float, default=1.0)
 ap.add_argument("--runs", nargs="+", default=[os.path.join(here, "runs.csv")])
 ap.add_argument("--variants", nargs="+", default=["esvo", "ts-the-sean", "esvo2", "aa-the-sean"])
 ap.add_argument("--voluntary", type=int, default=0)
+ap.add_argument("--skip-s", type=float, default=0.0)
+ap.add_argument("--activity", action="store_true")
 a = ap.parse_args()
 variants = a.variants
+# corr(speed, MTR / TTR); with --activity also corr(speed, N_e) and corr(N_e, MTR / TTR)
+keys = ("speed_mtr", "speed_ttr") + (("speed_ne", "angular_ne", "ne_mtr", "ne_ttr") if a.activity else ())
 corr = collections.defaultdict(list)
 rows = [(os.path.dirname(os.path.abspath(f)), r) for f in a.runs for r in csv.DictReader(open(f))]
 for base, r in rows:
     if r["status"] != "ok" or r["variant"] not in variants:
         continue
     d = os.path.join(base, r["run_dir"])
-    dec = np.genfromtxt(os.path.join(d, "decisions.csv"), delimiter=",", names=True)
-    gt_t, gt_p, _ = tum.read_tum(os.path.join(d, "groundtruth.txt"))
-    t = dec["t"]
-    # 0.2 s, or 2.5 GT intervals where the GT is sparser (DSEC: 10 Hz)
-    sw = max(0.2, 2.5 * float(np.median(np.diff(gt_t))))
-    v = np.interp(t, gt_t, tum.speed(gt_t, gt_p, window_s=sw))
-    m = dec["initialized"] > 0
-    mapped = np.array(dec["mapped"], dtype=float)
+    dec = read_decisions(os.path.join(d, "decisions.csv"))
     if a.voluntary > 0:
-        mapped[np.array(forced_maps(dec["initialized"], dec["a_map"], a.voluntary))] = 0.0
-    for key in ("mapped", "tracked"):
-        x = sliding_rate(t, mapped if key == "mapped" else dec[key], a.window_s)
-        ok = m & (t >= gt_t[0]) & (t <= gt_t[-1])
-        c = np.corrcoef(v[ok], x[ok])[0, 1] if np.std(v[ok]) > 0 and np.std(x[ok]) > 0 else float("nan")
-        corr[(r["sequence"], r["variant"], key)].append(c)
+        dec["mapped"] = dec["mapped"].copy()
+        dec["mapped"][np.array(forced_maps(dec["initialized"], dec["a_map"], a.voluntary))] = 0.0
+    c = rate_correlations(dec, tum.read_tum(os.path.join(d, "groundtruth.txt")), a.window_s, a.skip_s)
+    for key in keys:
+        corr[(r["sequence"], r["variant"], key)].append(c[key])
 
 seqs = sorted({k[0] for k in corr}, key=lambda s: (s[:3] != "rpg", s[:4] != "mvse", s))
-print("| twin | " + " | ".join("%s MTR / TTR" % v for v in variants) + " |")
+head = {"speed_mtr": "speed-MTR", "speed_ttr": "speed-TTR", "speed_ne": "speed-N_e", "angular_ne": "angular-N_e", "ne_mtr": "N_e-MTR",
+        "ne_ttr": "N_e-TTR"}
+print("| twin | " + " | ".join("%s %s" % (v, " / ".join(head[k] for k in keys)) for v in variants) + " |")
 print("|---|" + "---|" * len(variants))
 tot = collections.defaultdict(list)
 for s in seqs:
     cells = []
     for v in variants:
-        cm, ct = (np.nanmean(corr[(s, v, k)]) if corr[(s, v, k)] else float("nan") for k in ("mapped", "tracked"))
-        tot[(v, "m")].append(cm)
-        tot[(v, "t")].append(ct)
-        cells.append("%+.2f / %+.2f" % (cm, ct))
+        cs = [np.nanmean(corr[(s, v, k)]) if np.any(np.isfinite(corr[(s, v, k)])) else float("nan") for k in keys]
+        for k, c in zip(keys, cs):
+            tot[(v, k)].append(c)
+        cells.append(" / ".join("%+.2f" % c for c in cs))
     print("| %s | %s |" % (s, " | ".join(cells)))
-print("| mean over twins | %s |" % " | ".join("%+.2f / %+.2f" % (np.nanmean(tot[(v, "m")]), np.nanmean(tot[(v, "t")]))
-                                          for v in variants))
+print("| mean over twins | %s |" % " | ".join(" / ".join("%+.2f" % np.nanmean(tot[(v, k)]) if np.any(np.isfinite(tot[(v, k)])) else "nan" for k in keys) for v in variants))

@@ -43,8 +43,9 @@ def read_metrics(path):
     return rows[0]
 
 
-def read_decisions(path, columns=("t", "a_track", "a_map", "tracked", "mapped", "reinit", "initialized")):
-    """dict column -> numpy float array (empty fields NaN)."""
+def read_decisions(path, columns=("t", "a_track", "a_map", "tracked", "mapped", "reinit", "initialized"),
+                   optional=("n_e",)):
+    """dict column -> numpy float array (empty fields NaN); `optional` columns are NaN when absent."""
     with open(path, newline="") as fh:
         r = csv.reader(fh)
         header = next(r, None)
@@ -55,10 +56,16 @@ def read_decisions(path, columns=("t", "a_track", "a_map", "tracked", "mapped", 
             if c not in header:
                 raise ValueError("%s: missing column %s" % (path, c))
             idx[c] = header.index(c)
-        data = {c: [] for c in columns}
+        opt = [c for c in optional if c in header and c not in idx]
+        for c in opt:
+            idx[c] = header.index(c)
+        data = {c: [] for c in idx}
         for row in r:
-            for c in columns:
+            for c in idx:
                 data[c].append(to_float(row[idx[c]]) if idx[c] < len(row) else math.nan)
+    n = len(data[columns[0]]) if columns else 0
+    for c in optional:
+        data.setdefault(c, [math.nan] * n)
     return {c: np.asarray(v, dtype=np.float64) for c, v in data.items()}
 
 

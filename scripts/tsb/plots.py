@@ -52,6 +52,42 @@ def sliding_rate(t, x, window_s):
     return 100.0 * (c[hi] - c[lo]) / n
 
 
+def gt_speeds(gt, window_s=0.2):
+    """Linear [m/s] and angular [rad/s] camera speed at the ground-truth stamps, central differences
+    over window_s or 2.5 ground-truth intervals where the ground truth is sparser (DSEC: 10 Hz; a
+    0.2 s window there would hold one pose and give 0)."""
+    gt_t = np.asarray(gt[0])
+    sw = max(window_s, 2.5 * float(np.median(np.diff(gt_t)))) if len(gt_t) > 1 else window_s
+    return tum.speed(gt_t, gt[1], window_s=sw), tum.angular_speed(gt_t, gt[2], window_s=sw)
+
+
+def rate_correlations(dec, gt, window_s=1.0, skip_s=0.0):
+    """Fig. 5(c) as numbers for one run: Pearson correlations over its decision ticks (initialised,
+    inside the ground truth, from skip_s after the first tick on) between the ground-truth camera
+    speed v, the event activity N_e (decisions.csv `n_e`, events of the last 30 ms) in the sliding
+    window, and the sliding-window MTR / TTR; also the angular speed w (image motion of a distant
+    scene is mostly rotation). SEAN sees only events, so its triggers can follow v only as far as
+    N_e does. Returns a dict with keys speed_ne, angular_ne, ne_mtr, ne_ttr, speed_mtr, speed_ttr
+    (nan where a series is constant); gt = (stamps, positions, quaternions xyzw) as tum.read_tum."""
+    gt_t = gt[0]
+    t = np.asarray(dec["t"], dtype=float)
+    gv, gw = gt_speeds(gt)
+    v = np.interp(t, gt_t, gv)
+    ok = (np.asarray(dec["initialized"]) > 0) & (t >= gt_t[0]) & (t <= gt_t[-1])
+    if len(t):
+        ok &= t >= t[0] + skip_s
+    w = np.interp(t, gt_t, gw)
+    series = {"speed": v, "angular": w, "ne": sliding_rate(t, dec["n_e"], window_s) / 100.0,
+              "mtr": sliding_rate(t, dec["mapped"], window_s), "ttr": sliding_rate(t, dec["tracked"], window_s)}
+
+    def corr(a, b):
+        x, y = series[a][ok], series[b][ok]
+        return float(np.corrcoef(x, y)[0, 1]) if len(x) > 2 and np.std(x) > 0 and np.std(y) > 0 else float("nan")
+
+    return {"speed_ne": corr("speed", "ne"), "angular_ne": corr("angular", "ne"), "ne_mtr": corr("ne", "mtr"), "ne_ttr": corr("ne", "ttr"),
+            "speed_mtr": corr("speed", "mtr"), "speed_ttr": corr("speed", "ttr")}
+
+
 def forced_maps(initialized, a_map, k):
     """Per tick: True where a map was decided right after >= k idle decision ticks while
     initialised, i.e. where trigger.sean.max_idle_ticks_map = k forced it (decisions.csv columns
@@ -191,8 +227,8 @@ def plot_ape_time(runs, path_noext, title):
 
 def plot_rates_speed(runs, path_noext, title, window_s=1.0):
     """Fig. 5c: camera speed (ground truth) and sliding-window MTR / TTR of each run."""
-    fig, (ax_m, ax_t, ax_s) = plt.subplots(3, 1, figsize=(10, 7.5), sharex=True,
-                                           gridspec_kw={"height_ratios": [2, 2, 1.3]})
+    fig, (ax_m, ax_t, ax_s) = plt.subplots(3, 1, figsize=(10, 8.2), sharex=True,
+                                           gridspec_kw={"height_ratios": [2, 2, 1.3], "hspace": 0.42})
     ref = next((r for r in runs if r.gt is not None), None)
     tz = time_origin(runs)
     for r in runs:
@@ -210,24 +246,37 @@ def plot_rates_speed(runs, path_noext, title, window_s=1.0):
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8, loc="upper right")
     if ref is not None and len(ref.dec["t"]):
-        gt_t, gt_p, _ = ref.gt
-        v = tum.speed(gt_t, gt_p, window_s=min(0.2, window_s))
+        gt_t = ref.gt[0]
+        v = gt_speeds(ref.gt, window_s=min(0.2, window_s))[0]
         t0, t1 = ref.dec["t"][0], ref.dec["t"][-1]
         m = (gt_t >= t0) & (gt_t <= t1)
         if np.any(m):
             ax_s.plot(gt_t[m] - tz, v[m], color="k", lw=1.2, label="camera speed (ground truth)")
             ax_s.set_ylabel("speed [m/s]")
             ax_s.legend(fontsize=8, loc="upper right")
-            # Correlation of the windowed MTR with the speed, per run (printed in the title).
-            cc = []
+            # The event activity N_e (what SEAN sees) on a second axis, and per run the correlations
+            # of the windowed MTR with the speed and with N_e (printed in the title).
+            rt, ne = ref.dec["t"], ref.dec["n_e"]
+            if len(rt) > 10 and np.any(np.isfinite(ne)):
+                ax_e = ax_s.twinx()
+                ax_e.plot(rt - tz, sliding_rate(rt, ne, window_s) / 100.0, color="tab:gray", lw=1.0,
+                          label="event activity N_e (%.1f s window)" % window_s)
+                ax_e.set_ylabel("N_e [events / 30 ms]", fontsize=8)
+                ax_e.legend(fontsize=8, loc="upper left")
+            cc, head = [], ""
             for r in runs:
                 if len(r.dec["t"]) > 10:
-                    sp = np.interp(r.dec["t"], gt_t, v)
-                    mr = sliding_rate(r.dec["t"], r.dec["mapped"], window_s)
-                    if np.std(sp) > 0 and np.std(mr) > 0:
-                        cc.append("%s %.2f" % (r.label, np.corrcoef(sp, mr)[0, 1]))
+                    c = rate_correlations(r.dec, r.gt if r.gt is not None else ref.gt, window_s)
+                    cc.append("%s %+.2f / %+.2f" % (r.label, c["speed_mtr"], c["ne_mtr"]))
+                    if r is ref:
+                        head = "corr(speed, N_e) %+.2f, corr(angular speed, N_e) %+.2f" % (c["speed_ne"],
+                                                                                          c["angular_ne"])
             if cc:
-                ax_s.set_title("corr(speed, MTR): " + ", ".join(cc), fontsize=8)
+                lines = [head] if head else []
+                lines.append("corr(speed, MTR) / corr(N_e, MTR): " + ", ".join(cc[:2]))
+                if len(cc) > 2:
+                    lines.append(", ".join(cc[2:]))
+                ax_s.set_title("\n".join(lines), fontsize=8)
         else:
             ax_s.text(0.5, 0.5, "ground truth does not cover the decision times", ha="center",
                       transform=ax_s.transAxes)

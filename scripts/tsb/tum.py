@@ -155,3 +155,19 @@ def speed(stamps, positions, window_s=0.2):
     ok = dt > 0
     v[ok] = np.linalg.norm(p[hi[ok]] - p[lo[ok]], axis=1) / dt[ok]
     return v
+
+
+def angular_speed(stamps, quats, window_s=0.2):
+    """Angular speed [rad/s] at each stamp: the angle of R(t-)^T R(t+) over the same central
+    window as speed()."""
+    t = np.asarray(stamps)
+    r = quat_to_rot(quats)
+    lo = np.searchsorted(t, t - window_s / 2.0, side="left")
+    hi = np.clip(np.searchsorted(t, t + window_s / 2.0, side="right") - 1, 0, len(t) - 1)
+    dt = t[hi] - t[lo]
+    d = np.einsum("nji,njk->nik", r[lo], r[hi])  # R_lo^T R_hi
+    ang = np.arccos(np.clip((np.trace(d, axis1=1, axis2=2) - 1.0) / 2.0, -1.0, 1.0))
+    w = np.zeros(len(t))
+    ok = dt > 0
+    w[ok] = ang[ok] / dt[ok]
+    return w

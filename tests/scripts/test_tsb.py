@@ -474,6 +474,56 @@ class TablesAndPlots(unittest.TestCase):
         m = next(r for r in self.rows if r["job_id"] == "rpg_box__aa-the-sean__s0")
         self.assertAlmostEqual(100 * rd.ape.rmse, float(m["ape_rms_cm"]), delta=1e-3)
 
+    def test_rate_correlations_follow_the_event_activity_not_the_speed(self):
+        # Known truth: maps on every tick whose N_e is high (N_e a square wave of period 4 s), the
+        # camera speed a sine of period 7.3 s independent of it; tracking on every tick.
+        from tsb import plots
+        t = 100.0 + np.arange(2000) * 0.01
+        ne = np.where(np.sin(2 * np.pi * t / 4.0) > 0, 9000.0, 1000.0)
+        dec = {"t": t, "n_e": ne, "mapped": (ne > 5000).astype(float), "tracked": np.ones_like(t),
+               "initialized": np.ones_like(t)}
+        gt_t = 99.0 + np.arange(2300) * 0.01
+        x = np.cumsum(1.5 + np.sin(2 * np.pi * gt_t / 7.3)) * 0.01  # speed 1.5 + sin [m/s] along x
+        gt_p = np.stack([x, np.zeros_like(x), np.zeros_like(x)], axis=1)
+        # yaw rate high exactly where N_e is: w = 0.8 rad/s there, 0.1 elsewhere
+        yaw = np.cumsum(np.interp(gt_t, t, np.where(ne > 5000, 0.8, 0.1))) * 0.01
+        gt_q = np.stack([np.zeros_like(yaw), np.zeros_like(yaw), np.sin(yaw / 2), np.cos(yaw / 2)], axis=1)
+        c = plots.rate_correlations(dec, (gt_t, gt_p, gt_q), window_s=1.0)
+        self.assertGreater(c["angular_ne"], 0.9)
+        self.assertGreater(c["ne_mtr"], 0.99)
+        self.assertLess(abs(c["speed_mtr"]), 0.2)
+        self.assertLess(abs(c["speed_ne"]), 0.2)
+        self.assertTrue(np.isnan(c["ne_ttr"]))  # constant TTR
+        # Speed equal to the activity: both correlations are high.
+        v = np.interp(gt_t, t, np.where(ne > 5000, 2.0, 0.5))
+        gt_p2 = np.stack([np.cumsum(v) * 0.01, np.zeros_like(v), np.zeros_like(v)], axis=1)
+        c2 = plots.rate_correlations(dec, (gt_t, gt_p2, gt_q), window_s=1.0)
+        self.assertGreater(c2["speed_ne"], 0.9)
+        self.assertGreater(c2["speed_mtr"], 0.9)
+        # skip_s drops the first ticks: with everything but the last 0.5 s dropped, too few remain.
+        c3 = plots.rate_correlations(dec, (gt_t, gt_p, gt_q), window_s=1.0, skip_s=19.98)
+        self.assertTrue(np.isnan(c3["ne_mtr"]))
+
+    def test_gt_speeds_of_sparse_ground_truth(self):
+        # 10 Hz ground truth (DSEC) at 5 m/s and 0.2 rad/s: a 0.2 s window alone would give 0.
+        from tsb import plots
+        t = 100.0 + np.arange(100) * 0.1
+        p = np.stack([5.0 * t, np.zeros_like(t), np.zeros_like(t)], axis=1)
+        q = np.stack([np.zeros_like(t), np.zeros_like(t), np.sin(0.1 * t), np.cos(0.1 * t)], axis=1)
+        v, w = plots.gt_speeds((t, p, q), window_s=0.2)
+        self.assertAlmostEqual(float(np.median(v)), 5.0, places=6)
+        self.assertAlmostEqual(float(np.median(w)), 0.2, places=6)
+
+    def test_angular_speed_of_a_known_rotation(self):
+        from tsb import tum
+        t = np.arange(500) * 0.01
+        ang = 0.3 * t  # 0.3 rad/s about the axis (1, 2, 2) / 3
+        ax = np.array([1.0, 2.0, 2.0]) / 3.0
+        q = np.concatenate([np.outer(np.sin(ang / 2), ax), np.cos(ang / 2)[:, None]], axis=1)
+        w = tum.angular_speed(t, q, window_s=0.2)
+        self.assertAlmostEqual(float(np.median(w)), 0.3, places=6)
+        self.assertAlmostEqual(float(w[0]), 0.3, places=6)  # one-sided window at the ends
+
     def test_sliding_rate(self):
         from tsb import plots
         t = np.arange(1, 401) * 0.01
