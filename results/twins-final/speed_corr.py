@@ -40,7 +40,7 @@ ap.add_argument("--skip-s", type=float, default=0.0)
 ap.add_argument("--activity", action="store_true")
 a = ap.parse_args()
 variants = a.variants
-# corr(speed, MTR / TTR); with --activity also corr(speed, N_e) and corr(N_e, MTR / TTR)
+# corr(speed, MTR / TTR); with --activity also corr(speed, N_e), corr(angular speed, N_e), corr(N_e, MTR / TTR)
 keys = ("speed_mtr", "speed_ttr") + (("speed_ne", "angular_ne", "ne_mtr", "ne_ttr") if a.activity else ())
 corr = collections.defaultdict(list)
 rows = [(os.path.dirname(os.path.abspath(f)), r) for f in a.runs for r in csv.DictReader(open(f))]
@@ -61,13 +61,20 @@ head = {"speed_mtr": "speed-MTR", "speed_ttr": "speed-TTR", "speed_ne": "speed-N
         "ne_ttr": "N_e-TTR"}
 print("| twin | " + " | ".join("%s %s" % (v, " / ".join(head[k] for k in keys)) for v in variants) + " |")
 print("|---|" + "---|" * len(variants))
+
+
+def mean(x):
+    """nanmean, nan (without a warning) when nothing is finite."""
+    return float(np.nanmean(x)) if np.any(np.isfinite(x)) else float("nan")
+
+
 tot = collections.defaultdict(list)
 for s in seqs:
     cells = []
     for v in variants:
-        cs = [np.nanmean(corr[(s, v, k)]) if np.any(np.isfinite(corr[(s, v, k)])) else float("nan") for k in keys]
+        cs = [mean(corr[(s, v, k)]) for k in keys]
         for k, c in zip(keys, cs):
             tot[(v, k)].append(c)
         cells.append(" / ".join("%+.2f" % c for c in cs))
     print("| %s | %s |" % (s, " | ".join(cells)))
-print("| mean over twins | %s |" % " | ".join(" / ".join("%+.2f" % np.nanmean(tot[(v, k)]) if np.any(np.isfinite(tot[(v, k)])) else "nan" for k in keys) for v in variants))
+print("| mean over twins | %s |" % " | ".join(" / ".join("%+.2f" % mean(tot[(v, k)]) for k in keys) for v in variants))

@@ -72,12 +72,10 @@ def rate_correlations(dec, gt, window_s=1.0, skip_s=0.0):
     gt_t = gt[0]
     t = np.asarray(dec["t"], dtype=float)
     gv, gw = gt_speeds(gt)
-    v = np.interp(t, gt_t, gv)
     ok = (np.asarray(dec["initialized"]) > 0) & (t >= gt_t[0]) & (t <= gt_t[-1])
     if len(t):
         ok &= t >= t[0] + skip_s
-    w = np.interp(t, gt_t, gw)
-    series = {"speed": v, "angular": w, "ne": sliding_rate(t, dec["n_e"], window_s) / 100.0,
+    series = {"speed": np.interp(t, gt_t, gv), "angular": np.interp(t, gt_t, gw), "ne": sliding_rate(t, dec["n_e"], window_s) / 100.0,
               "mtr": sliding_rate(t, dec["mapped"], window_s), "ttr": sliding_rate(t, dec["tracked"], window_s)}
 
     def corr(a, b):

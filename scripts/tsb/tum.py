@@ -144,13 +144,18 @@ def apply_alignment(positions, a):
     return a.scale * (np.asarray(positions) @ a.r.T) + a.trans
 
 
+def _central_window(t, window_s):
+    """Per stamp, the first and last stamp within +-window_s/2 and their time difference."""
+    lo = np.searchsorted(t, t - window_s / 2.0, side="left")
+    hi = np.clip(np.searchsorted(t, t + window_s / 2.0, side="right") - 1, 0, len(t) - 1)
+    return lo, hi, t[hi] - t[lo]
+
+
 def speed(stamps, positions, window_s=0.2):
     """Linear speed [m/s] at each stamp: central difference over about +-window_s/2."""
     t = np.asarray(stamps)
     p = np.asarray(positions)
-    lo = np.searchsorted(t, t - window_s / 2.0, side="left")
-    hi = np.clip(np.searchsorted(t, t + window_s / 2.0, side="right") - 1, 0, len(t) - 1)
-    dt = t[hi] - t[lo]
+    lo, hi, dt = _central_window(t, window_s)
     v = np.zeros(len(t))
     ok = dt > 0
     v[ok] = np.linalg.norm(p[hi[ok]] - p[lo[ok]], axis=1) / dt[ok]
@@ -162,9 +167,7 @@ def angular_speed(stamps, quats, window_s=0.2):
     window as speed()."""
     t = np.asarray(stamps)
     r = quat_to_rot(quats)
-    lo = np.searchsorted(t, t - window_s / 2.0, side="left")
-    hi = np.clip(np.searchsorted(t, t + window_s / 2.0, side="right") - 1, 0, len(t) - 1)
-    dt = t[hi] - t[lo]
+    lo, hi, dt = _central_window(t, window_s)
     d = np.einsum("nji,njk->nik", r[lo], r[hi])  # R_lo^T R_hi
     ang = np.arccos(np.clip((np.trace(d, axis1=1, axis2=2) - 1.0) / 2.0, -1.0, 1.0))
     w = np.zeros(len(t))
