@@ -358,7 +358,15 @@ int64_t ReadInt64Scalar(hid_t file, const std::string& file_path, const std::str
 Handle CreateFile(const std::string& path) {
   Init();
   Lock lock(Mutex());
-  const hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  // File format of HDF5 1.10 (h5py and every HDF5 since 2016 read it): a chunked dataset with one
+  // unlimited dimension then indexes its chunks with an extensible array. With the 1.8 format's
+  // version-1 B-tree, HDF5's heap grew with the number of chunks written (~0.5 MB per simulated
+  // second of a DSEC twin, freed only when the file closed); test H5Append.HeapDoesNotGrowWithTheChunkCount.
+  Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+  if (!fapl.valid() || H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V110, H5F_LIBVER_LATEST) < 0) {
+    Fail(path, "cannot set the file format bounds");
+  }
+  const hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get());
   if (id < 0) {
     const std::string stack = TakeErrorStack();
     TSB_THROW(IoError, "{}: cannot create HDF5 file (HDF5: {})", path, stack);

@@ -10,6 +10,8 @@
 #include <filesystem>
 #include <limits>
 
+#include <malloc.h>
+
 #include "camera_stream.hpp"
 #include "formats.hpp"
 #include "hdf5_util.hpp"
@@ -275,6 +277,33 @@ TEST(DsecIo, FileContractsMsToIdxAndBloscParameters) {
     EXPECT_EQ(cd[5], 1u);
     EXPECT_EQ(cd[6], 5u);
   }
+}
+
+// Streaming writers: HDF5's live heap must not grow with the number of chunks a file has (it did
+// with the version-1 B-tree chunk index of the 1.8 file format, ~100 bytes per chunk).
+TEST(H5Append, HeapDoesNotGrowWithTheChunkCount) {
+  TempDir dir("append");
+  const std::string file = dir.path() + "/a.h5";
+  constexpr hsize_t kChunk = 64;
+  h5::Handle f = h5::CreateFile(file);
+  h5::AppendableDataset d(f.get(), file, "/v", H5T_STD_U32LE, H5T_NATIVE_UINT32, {}, kChunk, h5::Compression{});
+  std::vector<uint32_t> v(kChunk);
+  std::size_t heap_at_5k = 0;
+  for (int c = 0; c < 25000; ++c) {
+    for (hsize_t i = 0; i < kChunk; ++i) v[i] = static_cast<uint32_t>(c * kChunk + i);
+    d.Append(v.data(), kChunk);
+    if (c + 1 == 5000) heap_at_5k = mallinfo2().uordblks;
+  }
+  const std::size_t heap_at_25k = mallinfo2().uordblks;
+  const double growth = static_cast<double>(heap_at_25k) - static_cast<double>(heap_at_5k);
+  EXPECT_LT(growth, 256.0 * 1024) << "live heap grew by " << growth << " bytes over 20000 chunks";
+  d.Close();
+  h5::Handle g = h5::OpenFile(file);
+  h5::Handle r = h5::OpenDataset(g.get(), file, "/v");
+  std::vector<uint32_t> back(25000 * kChunk);
+  ASSERT_EQ(h5::Dims(r.get(), file, "v")[0], back.size());
+  h5::ReadAll(r.get(), H5T_NATIVE_UINT32, back.data(), file, "v");
+  for (std::size_t i = 0; i < back.size(); ++i) ASSERT_EQ(back[i], i);
 }
 
 TEST(DsecIo, TimesAreFlooredToMicroseconds) {
