@@ -393,8 +393,11 @@ void MakeGroups(hid_t file, const std::string& file_path, const std::string& gro
 AppendableDataset::AppendableDataset(hid_t file, const std::string& file_path, const std::string& name,
                                      hid_t file_type, hid_t mem_type, const std::vector<hsize_t>& row_dims,
                                      hsize_t chunk_rows, const Compression& compression)
-    : mem_type_(mem_type), row_dims_(row_dims), file_path_(file_path), name_(name) {
+    : mem_type_(mem_type), row_dims_(row_dims), chunk_rows_(std::max<hsize_t>(1, chunk_rows)), file_path_(file_path),
+      name_(name) {
   Lock lock(Mutex());
+  row_bytes_ = H5Tget_size(mem_type);
+  for (hsize_t d : row_dims) row_bytes_ *= d;
   const std::size_t slash = name.rfind('/');
   if (slash != std::string::npos && slash > 0) MakeGroups(file, file_path, name.substr(0, slash));
   std::vector<hsize_t> dims{0}, maxdims{H5S_UNLIMITED}, chunk{std::max<hsize_t>(1, chunk_rows)};
@@ -423,7 +426,38 @@ AppendableDataset::AppendableDataset(hid_t file, const std::string& file_path, c
 
 void AppendableDataset::Append(const void* data, hsize_t rows) {
   if (rows == 0) return;
+  const auto* src = static_cast<const unsigned char*>(data);
   Lock lock(Mutex());
+  if (staged_rows_ > 0) {
+    const hsize_t take = std::min(rows, chunk_rows_ - staged_rows_);
+    staged_.insert(staged_.end(), src, src + take * row_bytes_);
+    staged_rows_ += take;
+    src += take * row_bytes_;
+    rows -= take;
+    if (staged_rows_ < chunk_rows_) return;
+    Write(staged_.data(), staged_rows_);
+    staged_.clear();
+    staged_rows_ = 0;
+  }
+  const hsize_t whole = rows / chunk_rows_ * chunk_rows_;
+  if (whole > 0) Write(src, whole);
+  src += whole * row_bytes_;
+  rows -= whole;
+  staged_.assign(src, src + rows * row_bytes_);
+  staged_rows_ = rows;
+}
+
+void AppendableDataset::Close() {
+  Lock lock(Mutex());
+  if (dset_.valid() && staged_rows_ > 0) {
+    Write(staged_.data(), staged_rows_);
+    staged_.clear();
+    staged_rows_ = 0;
+  }
+  dset_.Reset();
+}
+
+void AppendableDataset::Write(const unsigned char* data, hsize_t rows) {
   std::vector<hsize_t> new_dims{rows_ + rows}, start{rows_}, count{rows};
   for (hsize_t d : row_dims_) {
     new_dims.push_back(d);

@@ -109,6 +109,10 @@ struct Compression {
 };
 
 /// A dataset extended along dimension 0 as rows are appended (maxdims[0] unlimited).
+///
+/// Only whole chunks reach HDF5 before Close(): the rows after the last chunk boundary are staged
+/// here (< chunk_rows). A partial chunk handed to HDF5 is filtered (compressed) and written when
+/// the extent next changes, and again once it is complete (BM_Write of DSEC Blosc: 9 % slower).
 class AppendableDataset {
  public:
   AppendableDataset() = default;
@@ -118,14 +122,22 @@ class AppendableDataset {
                     const Compression& compression);
   /// Appends `rows` rows from `data` (mem_type elements, row-major).
   void Append(const void* data, hsize_t rows);
-  hsize_t rows() const { return rows_; }
-  void Close() { dset_.Reset(); }
+  /// Rows appended (written or staged).
+  hsize_t rows() const { return rows_ + staged_rows_; }
+  /// Writes the staged rows (the last, partial chunk) and closes the dataset. IoError on failure.
+  void Close();
 
  private:
+  void Write(const unsigned char* data, hsize_t rows);  // extends the dataset by `rows` and writes them
+
   Handle dset_;
   hid_t mem_type_ = H5I_INVALID_HID;
   std::vector<hsize_t> row_dims_;
-  hsize_t rows_ = 0;
+  hsize_t rows_ = 0;           // rows handed to HDF5
+  hsize_t chunk_rows_ = 1;
+  std::size_t row_bytes_ = 0;  // bytes of one row in mem_type
+  std::vector<unsigned char> staged_;
+  hsize_t staged_rows_ = 0;
   std::string file_path_, name_;
 };
 

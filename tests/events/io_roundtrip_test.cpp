@@ -279,6 +279,41 @@ TEST(DsecIo, FileContractsMsToIdxAndBloscParameters) {
   }
 }
 
+// AppendableDataset hands HDF5 whole chunks and stages the rest: batches of any size, with and
+// without Blosc, read back as appended, including the last partial chunk written by Close().
+TEST(H5Append, UnalignedBatchesReadBackAsAppended) {
+  TempDir dir("append");
+  for (const bool compress : {false, true}) {
+    if (compress && !h5::FilterAvailable(32001)) continue;
+    const std::string file = dir.path() + (compress ? "/z.h5" : "/r.h5");
+    constexpr hsize_t kChunk = 4096;
+    Rng rng(17);
+    std::vector<uint32_t> all;
+    {
+      h5::Handle f = h5::CreateFile(file);
+      h5::AppendableDataset d(f.get(), file, "/v", H5T_STD_U32LE, H5T_NATIVE_UINT32, {2}, kChunk,
+                              h5::Compression{compress, 5});
+      for (int batch = 0; batch < 200; ++batch) {
+        const hsize_t rows = batch % 50 == 7 ? 3 * kChunk : rng.UniformInt(3000);  // also empty and multi-chunk
+        std::vector<uint32_t> v(2 * rows);
+        for (uint32_t& x : v) x = static_cast<uint32_t>(rng.UniformInt(1u << 31));
+        d.Append(v.data(), rows);
+        all.insert(all.end(), v.begin(), v.end());
+        ASSERT_EQ(d.rows() * 2, all.size());
+      }
+      d.Close();
+    }
+    h5::Handle f = h5::OpenFile(file);
+    h5::Handle d = h5::OpenDataset(f.get(), file, "/v");
+    const std::vector<hsize_t> dims = h5::Dims(d.get(), file, "v");
+    ASSERT_EQ(dims.size(), 2u);
+    ASSERT_EQ(dims[0] * 2, all.size()) << (compress ? "blosc" : "raw");
+    std::vector<uint32_t> back(all.size());
+    h5::ReadAll(d.get(), H5T_NATIVE_UINT32, back.data(), file, "v");
+    EXPECT_EQ(back, all) << (compress ? "blosc" : "raw");
+  }
+}
+
 // Streaming writers: HDF5's live heap must not grow with the number of chunks a file has (it did
 // with the version-1 B-tree chunk index of the 1.8 file format, ~100 bytes per chunk).
 TEST(H5Append, HeapDoesNotGrowWithTheChunkCount) {
