@@ -12,6 +12,9 @@
 #                         [--methods "esvo esvo2"] [--threads 2] [--no-kernels] [--short S]
 #                         [--duration S] (twin length to simulate if missing; default: full preset)
 #                         [--report FILE] (default results/bench/pipeline.md)
+#                         [--sim-memory "PRESET S1 S2" | off] (simulate peak RSS at two spans, default
+#                         "mvsec_indoor_flying1 8 24" -> simulate_memory.csv; the twins are deleted after;
+#                         both past the first seconds, in which the peak still rises: 3 s 244 MB, 8 s 279 MB)
 set -euo pipefail
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 BUILD=${TSB_BUILD_DIR:-$ROOT/build}
@@ -25,6 +28,7 @@ REPORT=""
 THREADS=2
 KERNELS=1
 DURATION=""
+SIM_MEM="mvsec_indoor_flying1 8 24"
 ORIG_ARGS="$*"
 while [[ $# -gt 0 ]]; do
   case $1 in
@@ -37,10 +41,17 @@ while [[ $# -gt 0 ]]; do
     --twin-dirs) TWIN_DIRS=$2; shift 2 ;;
     --short) SHORT=$2; shift 2 ;;
     --report) REPORT=$2; shift 2 ;;
-    -h|--help) sed -n '2,16p' "$0"; exit 0 ;;
+    --sim-memory) SIM_MEM=$2; shift 2 ;;
+    -h|--help) sed -n '2,/^[^#]/{/^#/p}' "$0"; exit 0 ;;
     *) echo "bench.sh: unknown argument $1" >&2; exit 2 ;;
   esac
 done
+if [[ $SIM_MEM != off ]]; then
+  read -r sim_preset sim_s1 sim_s2 sim_extra <<<"$SIM_MEM"
+  if [[ -z ${sim_s2:-} || -n ${sim_extra:-} ]]; then
+    echo "bench.sh: --sim-memory wants \"PRESET S1 S2\" or off, got '$SIM_MEM'" >&2; exit 2
+  fi
+fi
 [[ -x $BIN ]] || bash "$ROOT/scripts/build.sh"
 
 CPU=$(lscpu | sed -n 's/^Model name:[[:space:]]*//p' | head -1)
@@ -104,12 +115,29 @@ for tdir in $TWIN_DIRS; do
     done
   done
 done
+# Simulator memory at two spans of one preset (streaming: the peak must not grow with the span).
+SIMMEM=$OUT/simulate_memory.csv
+echo "preset,duration_s,threads,cpu_s,peak_rss_mb" > "$SIMMEM"
+if [[ $SIM_MEM != off ]]; then
+  mkdir -p "$OUT/simulate"
+  for d in $sim_s1 $sim_s2; do
+    sdir=$OUT/simulate/$sim_preset-${d}s
+    rm -rf "$sdir"
+    /usr/bin/time -v -o "$sdir.time.txt" "$BIN" simulate --preset "$sim_preset" --duration "$d" --threads "$THREADS" \
+      --out "$sdir" > "$sdir.log" 2>&1
+    rm -rf "$sdir"
+    rss=$(awk -F: '/Maximum resident set size/ {gsub(/ /,"",$2); printf "%.1f", $2/1024}' "$sdir.time.txt")
+    cpu=$(awk -F: '/User time|System time/ {s += $2} END {printf "%.2f", s}' "$sdir.time.txt")
+    echo "$sim_preset,$d,$THREADS,$cpu,$rss" >> "$SIMMEM"
+    echo "bench: simulate $sim_preset --duration $d: peak RSS $rss MB, CPU $cpu s" >&2
+  done
+fi
 LOAD_AFTER=$(cut -d' ' -f1-3 /proc/loadavg)
 
 /usr/bin/python3 - "$RUNS" "$STAGES" "$REPORT" "$CPU" "$(nproc)" "$LOAD_BEFORE" "$LOAD_AFTER" "$THREADS" "$SHORT" \
-  "$(git -C "$ROOT" rev-parse --short HEAD 2>/dev/null || echo unknown)" "$ORIG_ARGS" <<'PY'
+  "$(git -C "$ROOT" rev-parse --short HEAD 2>/dev/null || echo unknown)" "$ORIG_ARGS" "$SIMMEM" <<'PY'
 import csv, sys
-runs, stages, report, cpu, ncpu, load0, load1, threads, short, commit, args = sys.argv[1:12]
+runs, stages, report, cpu, ncpu, load0, load1, threads, short, commit, args, simmem = sys.argv[1:13]
 R = list(csv.DictReader(open(runs)))
 S = list(csv.DictReader(open(stages)))
 def target(twin):
@@ -147,6 +175,17 @@ for (tw, m, sp), r in by.items():
     g = (float(r["peak_rss_mb"]) - float(s["peak_rss_mb"])) / ds if ds > 0 else float("nan")
     out.append("| %s | %s | %s | %s | %s | %s | %.2f |" % (tw, m, s["duration_s"], r["duration_s"], s["peak_rss_mb"],
                                                          r["peak_rss_mb"], g))
+M = list(csv.DictReader(open(simmem)))
+if len(M) == 2:
+    a, b = M
+    ds = float(b["duration_s"]) - float(a["duration_s"])
+    g = (float(b["peak_rss_mb"]) - float(a["peak_rss_mb"])) / ds if ds > 0 else float("nan")
+    out.append("\n## Memory of `simulate`: two spans of one preset (`--sim-memory`)\n")
+    out.append("| preset | span s | CPU s | peak RSS MB |")
+    out.append("|---|---|---|---|")
+    for r in M:
+        out.append("| %s | %s | %s | %s |" % (r["preset"], r["duration_s"], r["cpu_s"], r["peak_rss_mb"]))
+    out.append("\nGrowth: %.2f MB per extra simulated second." % g)
 out.append("\n## Where the time goes (full runs, ms of wall time per sequence second, timing.csv)\n")
 top = ["read_events", "event_update", "ts_render", "aa_render", "tracking", "mapping", "initialization",
        "trigger_decide", "trigger_observe"]
