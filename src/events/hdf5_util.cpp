@@ -400,7 +400,7 @@ AppendableDataset::AppendableDataset(hid_t file, const std::string& file_path, c
   for (hsize_t d : row_dims) row_bytes_ *= d;
   const std::size_t slash = name.rfind('/');
   if (slash != std::string::npos && slash > 0) MakeGroups(file, file_path, name.substr(0, slash));
-  std::vector<hsize_t> dims{0}, maxdims{H5S_UNLIMITED}, chunk{std::max<hsize_t>(1, chunk_rows)};
+  std::vector<hsize_t> dims{0}, maxdims{H5S_UNLIMITED}, chunk{chunk_rows_};
   for (hsize_t d : row_dims) {
     dims.push_back(d);
     maxdims.push_back(d);

@@ -315,7 +315,7 @@ TEST(H5Append, UnalignedBatchesReadBackAsAppended) {
 }
 
 // Streaming writers: HDF5's live heap must not grow with the number of chunks a file has (it did
-// with the version-1 B-tree chunk index of the 1.8 file format, ~100 bytes per chunk).
+// with the version-1 B-tree chunk index of the 1.8 file format: 6.6 MB here, ~330 bytes per chunk).
 TEST(H5Append, HeapDoesNotGrowWithTheChunkCount) {
   TempDir dir("append");
   const std::string file = dir.path() + "/a.h5";
