@@ -36,100 +36,87 @@ struct Data {
   }
 };
 
-// Columns [j0, j0 + lanes NB) over all rows, four rows grouped: the code's double kernel.
-template <int NB>
-__attribute__((target("avx512f"))) void BlockD(double* y, const int32_t* idx, const double* kappa, std::size_t n,
-                                               const double* x, int j0) {
-  __m512d acc[NB];
-  for (int b = 0; b < NB; ++b) acc[b] = _mm512_loadu_pd(y + j0 + 8 * b);
-  std::size_t k = 0;
-  for (; k + 4 <= n; k += 4) {
-    const double* r0 = x + static_cast<std::size_t>(idx[k]) * kLd + j0;
-    const double* r1 = x + static_cast<std::size_t>(idx[k + 1]) * kLd + j0;
-    const double* r2 = x + static_cast<std::size_t>(idx[k + 2]) * kLd + j0;
-    const double* r3 = x + static_cast<std::size_t>(idx[k + 3]) * kLd + j0;
-    const __m512d k0 = _mm512_set1_pd(kappa[k]), k1 = _mm512_set1_pd(kappa[k + 1]);
-    const __m512d k2 = _mm512_set1_pd(kappa[k + 2]), k3 = _mm512_set1_pd(kappa[k + 3]);
-    for (int b = 0; b < NB; ++b) {
-      const __m512d t01 = _mm512_add_pd(_mm512_mul_pd(k0, _mm512_loadu_pd(r0 + 8 * b)), _mm512_mul_pd(k1, _mm512_loadu_pd(r1 + 8 * b)));
-      const __m512d t23 = _mm512_add_pd(_mm512_mul_pd(k2, _mm512_loadu_pd(r2 + 8 * b)), _mm512_mul_pd(k3, _mm512_loadu_pd(r3 + 8 * b)));
-      acc[b] = _mm512_add_pd(acc[b], _mm512_add_pd(t01, t23));
-    }
-  }
-  for (int b = 0; b < NB; ++b) _mm512_storeu_pd(y + j0 + 8 * b, acc[b]);
-}
+// 512-bit registers of T: the few operations the kernel needs.
+template <typename T>
+struct Simd;
+template <>
+struct Simd<double> {
+  using R = __m512d;
+  static constexpr int kLanes = 8;
+  __attribute__((target("avx512f"))) static R Load(const double* p) { return _mm512_loadu_pd(p); }
+  __attribute__((target("avx512f"))) static R Set(double v) { return _mm512_set1_pd(v); }
+  __attribute__((target("avx512f"))) static R Mul(R a, R b) { return _mm512_mul_pd(a, b); }
+  __attribute__((target("avx512f"))) static R Add(R a, R b) { return _mm512_add_pd(a, b); }
+  __attribute__((target("avx512f"))) static R Fma(R a, R b, R c) { return _mm512_fmadd_pd(a, b, c); }
+  __attribute__((target("avx512f"))) static void Store(double* p, R v) { _mm512_storeu_pd(p, v); }
+};
+template <>
+struct Simd<float> {
+  using R = __m512;
+  static constexpr int kLanes = 16;
+  __attribute__((target("avx512f"))) static R Load(const float* p) { return _mm512_loadu_ps(p); }
+  __attribute__((target("avx512f"))) static R Set(float v) { return _mm512_set1_ps(v); }
+  __attribute__((target("avx512f"))) static R Mul(R a, R b) { return _mm512_mul_ps(a, b); }
+  __attribute__((target("avx512f"))) static R Add(R a, R b) { return _mm512_add_ps(a, b); }
+  __attribute__((target("avx512f"))) static R Fma(R a, R b, R c) { return _mm512_fmadd_ps(a, b, c); }
+  __attribute__((target("avx512f"))) static void Store(float* p, R v) { _mm512_storeu_ps(p, v); }
+};
 
-template <int NB, bool kFma>
-__attribute__((target("avx512f,fma"))) void BlockF(float* y, const int32_t* idx, const float* kappa, std::size_t n,
-                                                   const float* x, int j0) {
-  __m512 acc[NB];
-  for (int b = 0; b < NB; ++b) acc[b] = _mm512_loadu_ps(y + j0 + 16 * b);
-  std::size_t k = 0;
-  for (; k + 4 <= n; k += 4) {
-    const float* r0 = x + static_cast<std::size_t>(idx[k]) * kLd + j0;
-    const float* r1 = x + static_cast<std::size_t>(idx[k + 1]) * kLd + j0;
-    const float* r2 = x + static_cast<std::size_t>(idx[k + 2]) * kLd + j0;
-    const float* r3 = x + static_cast<std::size_t>(idx[k + 3]) * kLd + j0;
-    const __m512 k0 = _mm512_set1_ps(kappa[k]), k1 = _mm512_set1_ps(kappa[k + 1]);
-    const __m512 k2 = _mm512_set1_ps(kappa[k + 2]), k3 = _mm512_set1_ps(kappa[k + 3]);
+// Columns [j0, j0 + lanes NB) of y over all rows, four rows grouped as in the product's kernel:
+// acc += (k0 r0 + k1 r1) + (k2 r2 + k3 r3); with kFma the inner products are fused.
+template <typename T, int NB, bool kFma>
+__attribute__((target("avx512f"))) void Block(T* y, const int32_t* idx, const T* kappa, std::size_t n, const T* x,
+                                              int j0) {
+  using S = Simd<T>;
+  constexpr int L = S::kLanes;
+  typename S::R acc[NB];
+  for (int b = 0; b < NB; ++b) acc[b] = S::Load(y + j0 + L * b);
+  for (std::size_t k = 0; k + 4 <= n; k += 4) {
+    const T* r[4];
+    typename S::R kk[4];
+#pragma GCC unroll 4
+    for (int q = 0; q < 4; ++q) {
+      r[q] = x + static_cast<std::size_t>(idx[k + q]) * kLd + j0;
+      kk[q] = S::Set(kappa[k + q]);
+    }
+#pragma GCC unroll 8
     for (int b = 0; b < NB; ++b) {
+      typename S::R t01, t23;
       if constexpr (kFma) {
-        const __m512 t01 = _mm512_fmadd_ps(k1, _mm512_loadu_ps(r1 + 16 * b), _mm512_mul_ps(k0, _mm512_loadu_ps(r0 + 16 * b)));
-        const __m512 t23 = _mm512_fmadd_ps(k3, _mm512_loadu_ps(r3 + 16 * b), _mm512_mul_ps(k2, _mm512_loadu_ps(r2 + 16 * b)));
-        acc[b] = _mm512_add_ps(acc[b], _mm512_add_ps(t01, t23));
+        t01 = S::Fma(kk[1], S::Load(r[1] + L * b), S::Mul(kk[0], S::Load(r[0] + L * b)));
+        t23 = S::Fma(kk[3], S::Load(r[3] + L * b), S::Mul(kk[2], S::Load(r[2] + L * b)));
       } else {
-        const __m512 t01 = _mm512_add_ps(_mm512_mul_ps(k0, _mm512_loadu_ps(r0 + 16 * b)), _mm512_mul_ps(k1, _mm512_loadu_ps(r1 + 16 * b)));
-        const __m512 t23 = _mm512_add_ps(_mm512_mul_ps(k2, _mm512_loadu_ps(r2 + 16 * b)), _mm512_mul_ps(k3, _mm512_loadu_ps(r3 + 16 * b)));
-        acc[b] = _mm512_add_ps(acc[b], _mm512_add_ps(t01, t23));
+        t01 = S::Add(S::Mul(kk[0], S::Load(r[0] + L * b)), S::Mul(kk[1], S::Load(r[1] + L * b)));
+        t23 = S::Add(S::Mul(kk[2], S::Load(r[2] + L * b)), S::Mul(kk[3], S::Load(r[3] + L * b)));
       }
+      acc[b] = S::Add(acc[b], S::Add(t01, t23));
     }
   }
-  for (int b = 0; b < NB; ++b) _mm512_storeu_ps(y + j0 + 16 * b, acc[b]);
+  for (int b = 0; b < NB; ++b) S::Store(y + j0 + L * b, acc[b]);
 }
 
-// One decision: all M columns of one output (double: 2 x 64 columns; float: one block of 128).
-void BM_DecisionDouble(benchmark::State& st) {
+// One decision: all M columns of one output (double: 2 blocks of 64 columns, as the product; float: 1 of 128).
+template <typename T, bool kFma>
+void BM_Decision(benchmark::State& st) {
   const int rows = static_cast<int>(st.range(0));
-  Data<double> d(rows, 1);
+  Data<T> d(rows, 1);
+  constexpr int kCols = 8 * Simd<T>::kLanes;
   for (auto _ : st) {
-    for (int j = 0; j < kM; j += 64) BlockD<8>(d.y.data(), d.idx.data(), d.kappa.data(), rows, d.w.data(), j);
+    for (int j = 0; j < kM; j += kCols) Block<T, 8, kFma>(d.y.data(), d.idx.data(), d.kappa.data(), rows, d.w.data(), j);
     benchmark::DoNotOptimize(d.y.data());
   }
 }
-template <bool kFma>
-void BM_DecisionFloat(benchmark::State& st) {
-  const int rows = static_cast<int>(st.range(0));
-  Data<float> d(rows, 1);
-  for (auto _ : st) {
-    BlockF<8, kFma>(d.y.data(), d.idx.data(), d.kappa.data(), rows, d.w.data(), 0);
-    benchmark::DoNotOptimize(d.y.data());
-  }
-}
-// A training batch: 32 samples, one 8 (double) / 16 (float) column slice of W for all samples at a time.
-void BM_BatchDouble(benchmark::State& st) {
+// A training batch: 32 samples, one register-wide column slice of W for all samples at a time.
+template <typename T, bool kFma>
+void BM_Batch(benchmark::State& st) {
   const int rows = static_cast<int>(st.range(0));
   constexpr int kB = 32;
-  Data<double> d(rows, kB);
+  Data<T> d(rows, kB);
   for (auto _ : st) {
-    for (int j = 0; j < kM; j += 8) {
+    for (int j = 0; j < kM; j += Simd<T>::kLanes) {
       for (int s = 0; s < kB; ++s) {
-        BlockD<1>(d.y.data() + s * kM, d.idx.data() + static_cast<std::size_t>(s) * rows,
-                  d.kappa.data() + static_cast<std::size_t>(s) * rows, rows, d.w.data(), j);
-      }
-    }
-    benchmark::DoNotOptimize(d.y.data());
-  }
-}
-template <bool kFma>
-void BM_BatchFloat(benchmark::State& st) {
-  const int rows = static_cast<int>(st.range(0));
-  constexpr int kB = 32;
-  Data<float> d(rows, kB);
-  for (auto _ : st) {
-    for (int j = 0; j < kM; j += 16) {
-      for (int s = 0; s < kB; ++s) {
-        BlockF<1, kFma>(d.y.data() + s * kM, d.idx.data() + static_cast<std::size_t>(s) * rows,
-                        d.kappa.data() + static_cast<std::size_t>(s) * rows, rows, d.w.data(), j);
+        Block<T, 1, kFma>(d.y.data() + s * kM, d.idx.data() + static_cast<std::size_t>(s) * rows,
+                          d.kappa.data() + static_cast<std::size_t>(s) * rows, rows, d.w.data(), j);
       }
     }
     benchmark::DoNotOptimize(d.y.data());
@@ -137,12 +124,12 @@ void BM_BatchFloat(benchmark::State& st) {
 }
 
 // Rows: 374 = MVSEC 346x260 in 16 px cells, 1200 = DSEC 640x480 in 16 px cells.
-BENCHMARK(BM_DecisionDouble)->Arg(374)->Arg(1200);
-BENCHMARK_TEMPLATE(BM_DecisionFloat, false)->Arg(374)->Arg(1200);
-BENCHMARK_TEMPLATE(BM_DecisionFloat, true)->Arg(374)->Arg(1200);
-BENCHMARK(BM_BatchDouble)->Arg(374);
-BENCHMARK_TEMPLATE(BM_BatchFloat, false)->Arg(374);
-BENCHMARK_TEMPLATE(BM_BatchFloat, true)->Arg(374);
+BENCHMARK_TEMPLATE(BM_Decision, double, false)->Arg(374)->Arg(1200);
+BENCHMARK_TEMPLATE(BM_Decision, float, false)->Arg(374)->Arg(1200);
+BENCHMARK_TEMPLATE(BM_Decision, float, true)->Arg(374)->Arg(1200);
+BENCHMARK_TEMPLATE(BM_Batch, double, false)->Arg(374);
+BENCHMARK_TEMPLATE(BM_Batch, float, false)->Arg(374);
+BENCHMARK_TEMPLATE(BM_Batch, float, true)->Arg(374);
 
 }  // namespace
 
