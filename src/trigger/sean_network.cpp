@@ -58,11 +58,14 @@ inline double ColumnSum(double acc, const int32_t* idx, const double* kappa, std
 }
 
 
-// Columns [j0, j0 + 8 NB) of y over all rows.
+// Columns [j0, j0 + 8 NB) of y over all rows. The loops over the NB registers are unrolled so that
+// acc stays in registers (without, GCC -O2 kept it in memory: one decision at 374 x 128 took 3.9 us
+// instead of 2.4 us, results/sean/f32_kernel/README.md).
 template <int NB>
 __attribute__((target("avx512f"))) void SparseRowSumBlock(double* y, const int32_t* idx, const double* kappa,
                                                           std::size_t n, const double* x, int ld, int j0) {
   __m512d acc[NB];
+#pragma GCC unroll 8
   for (int b = 0; b < NB; ++b) acc[b] = _mm512_loadu_pd(y + j0 + 8 * b);
   std::size_t k = 0;
   for (; k + 4 <= n; k += 4) {
@@ -72,6 +75,7 @@ __attribute__((target("avx512f"))) void SparseRowSumBlock(double* y, const int32
     const double* r3 = x + static_cast<std::size_t>(idx[k + 3]) * ld + j0;
     const __m512d k0 = _mm512_set1_pd(kappa[k]), k1 = _mm512_set1_pd(kappa[k + 1]);
     const __m512d k2 = _mm512_set1_pd(kappa[k + 2]), k3 = _mm512_set1_pd(kappa[k + 3]);
+#pragma GCC unroll 8
     for (int b = 0; b < NB; ++b) {
       const __m512d t01 = _mm512_add_pd(_mm512_mul_pd(k0, _mm512_loadu_pd(r0 + 8 * b)),
                                         _mm512_mul_pd(k1, _mm512_loadu_pd(r1 + 8 * b)));
@@ -83,8 +87,10 @@ __attribute__((target("avx512f"))) void SparseRowSumBlock(double* y, const int32
   for (; k < n; ++k) {
     const double* r = x + static_cast<std::size_t>(idx[k]) * ld + j0;
     const __m512d kk = _mm512_set1_pd(kappa[k]);
+#pragma GCC unroll 8
     for (int b = 0; b < NB; ++b) acc[b] = _mm512_add_pd(acc[b], _mm512_mul_pd(kk, _mm512_loadu_pd(r + 8 * b)));
   }
+#pragma GCC unroll 8
   for (int b = 0; b < NB; ++b) _mm512_storeu_pd(y + j0 + 8 * b, acc[b]);
 }
 
