@@ -1,7 +1,7 @@
 """Shared pieces of the tuning rounds' decide.py scripts (results/sean/tune9 ... tune12): seed
 results per (name, twin) from sweep runs.csv files, their means, the mean per-twin change against a
 baseline, the twins worse by > 10 %, the per-twin Markdown table, round 11/12's rule, and the SEAN
-share of runs (run_times, share_table; share18/collect.py, tune13/share.py).
+share of runs (run_times, share_table, save_shares; share18/ and share20/collect.py, tune13/share.py).
 
 Each decide.py keeps its own rule as its README states it; this module only holds what they share."""
 import collections
@@ -44,6 +44,17 @@ def share_table(rows, columns):
         s, tr, tot, n = acc[group]
         print("| %s | %.1f %% | %.3f | %.3f | %.1f %% |" % (" | ".join(group), 100 * s / tot, s / n, tr / n,
                                                          100 * (s - tr) / tot))
+
+
+def save_shares(here, rows, columns):
+    """Writes rows (dicts with sean_ms, train_ms, run_ms, decisions and the `columns`) to
+    here/shares.csv and prints their share_table grouped by `columns`."""
+    with open(os.path.join(here, "shares.csv"), "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
+        w.writeheader()
+        w.writerows(rows)
+    share_table([(tuple(r[c] for c in columns), float(r["sean_ms"]), float(r["train_ms"]), float(r["run_ms"]),
+                  int(r["decisions"])) for r in rows], columns)
 
 
 class Runs:

@@ -9,7 +9,7 @@ import sys
 
 here = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.dirname(here))
-from rounds import run_times, share_table  # noqa: E402
+from rounds import run_times, save_shares  # noqa: E402
 
 root = sys.argv[1]
 rows = []
@@ -23,9 +23,4 @@ for sub, binary in (("base_ts", "6519377"), ("ts", "d7b8d95"), ("shift_ts", "88f
         rows.append({"method": r["method"], "binary": binary, "dataset": r["dataset"], "sequence": r["sequence"],
                      "seed": r["seed"], "decisions": r["decisions"], "sean_ms": "%.3f" % sean,
                      "train_ms": "%.3f" % train, "run_ms": "%.3f" % run})
-with open(os.path.join(here, "shares.csv"), "w", newline="") as f:
-    w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
-    w.writeheader()
-    w.writerows(rows)
-share_table([((r["method"], r["dataset"], r["binary"]), float(r["sean_ms"]), float(r["train_ms"]), float(r["run_ms"]),
-              int(r["decisions"])) for r in rows], ["method", "dataset", "binary"])
+save_shares(here, rows, ["method", "dataset", "binary"])

@@ -11,7 +11,7 @@ import sys
 
 here = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.dirname(here))
-from rounds import run_times, share_table  # noqa: E402
+from rounds import run_times, save_shares  # noqa: E402
 
 root = sys.argv[1]
 r12 = os.path.join(here, "..", "..", "twins-r12")
@@ -32,11 +32,6 @@ for sub in ("ts", "aa"):
             same += 1
         else:
             differ.append(r["run_dir"])
-with open(os.path.join(here, "shares.csv"), "w", newline="") as f:
-    w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
-    w.writeheader()
-    w.writerows(rows)
-share_table([((r["method"], r["dataset"], r["binary"]), float(r["sean_ms"]), float(r["train_ms"]), float(r["run_ms"]),
-              int(r["decisions"])) for r in rows], ["method", "dataset", "binary"])
+save_shares(here, rows, ["method", "dataset", "binary"])
 print("byte-identical to results/twins-r12 (trajectory.txt and decisions.csv): %d of %d runs%s" %
       (same, len(rows), "" if not differ else "; differ: " + " ".join(differ)))
