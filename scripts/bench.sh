@@ -78,6 +78,10 @@ if [[ $KERNELS -eq 1 ]]; then
   done
 fi
 
+# Peak RSS [MB] and user + sys CPU [s] from a `/usr/bin/time -v` report.
+peak_rss_mb() { awk -F: '/Maximum resident set size/ {gsub(/ /,"",$2); printf "%.1f", $2/1024}' "$1"; }
+cpu_s() { awk -F: '/User time|System time/ {s += $2} END {printf "%.2f", s}' "$1"; }
+
 RUNS=$OUT/runs.csv
 STAGES=$OUT/stages.csv
 echo "twin,method,span,threads,duration_s,wall_s,rtf,cpu_s,rtf_cpu,peak_rss_mb,events,ape_rms_cm,ttr_pct,mtr_pct,reinits,run_dir" > "$RUNS"
@@ -101,8 +105,8 @@ for tdir in $TWIN_DIRS; do
       mkdir -p "$dir"
       /usr/bin/time -v -o "$dir/time.txt" "$BIN" run "$tdir" --method "$m" --threads "$THREADS" --quiet \
         --out "$dir" "${extra[@]}" > "$dir/stdout.txt"
-      rss=$(awk -F: '/Maximum resident set size/ {gsub(/ /,"",$2); printf "%.1f", $2/1024}' "$dir/time.txt")
-      cpu=$(awk -F: '/User time|System time/ {s += $2} END {printf "%.2f", s}' "$dir/time.txt")
+      rss=$(peak_rss_mb "$dir/time.txt")
+      cpu=$(cpu_s "$dir/time.txt")
       row=$(tail -1 "$dir/metrics.csv")
       IFS=, read -r _seq _meth ape _std ttr mtr _dec _tr _maps reinits events duration wall rtf _rss <<<"$row"
       rtf_cpu=$(awk -v d="$duration" -v c="$cpu" 'BEGIN {printf "%.3f", (c > 0 ? d / c : 0)}')
@@ -126,8 +130,8 @@ if [[ $SIM_MEM != off ]]; then
     /usr/bin/time -v -o "$sdir.time.txt" "$BIN" simulate --preset "$sim_preset" --duration "$d" --threads "$THREADS" \
       --out "$sdir" > "$sdir.log" 2>&1
     rm -rf "$sdir"
-    rss=$(awk -F: '/Maximum resident set size/ {gsub(/ /,"",$2); printf "%.1f", $2/1024}' "$sdir.time.txt")
-    cpu=$(awk -F: '/User time|System time/ {s += $2} END {printf "%.2f", s}' "$sdir.time.txt")
+    rss=$(peak_rss_mb "$sdir.time.txt")
+    cpu=$(cpu_s "$sdir.time.txt")
     echo "$sim_preset,$d,$THREADS,$cpu,$rss" >> "$SIMMEM"
     echo "bench: simulate $sim_preset --duration $d: peak RSS $rss MB, CPU $cpu s" >&2
   done
