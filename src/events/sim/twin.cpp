@@ -650,7 +650,6 @@ TwinResult SimulateTwin(const TwinOptions& options, const std::string& out_dir) 
     const double fb = s.rig.FocalBaseline();
     const SE3 T_left_rect = s.rig.T_left_rectleft();
     res.depth_min_m = std::numeric_limits<double>::infinity();
-    double dmin = std::numeric_limits<double>::infinity(), dmax = -dmin;
     auto disparities = [&](auto&& f) {
       cv::Mat depth;
       for (int64_t t = s.s0; t <= s.s1; t += 100 * kNsPerMs) {
@@ -662,8 +661,6 @@ TwinResult SimulateTwin(const TwinOptions& options, const std::string& out_dir) 
             const double d = fb / z;
             res.depth_min_m = std::min(res.depth_min_m, z);  // the same on every pass
             res.depth_max_m = std::max(res.depth_max_m, z);
-            dmin = std::min(dmin, d);
-            dmax = std::max(dmax, d);
             f(d);
           }
         }
@@ -676,8 +673,10 @@ TwinResult SimulateTwin(const TwinOptions& options, const std::string& out_dir) 
                                    static_cast<uint64_t>(0.99 * static_cast<double>(n - 1))};
     });
     if (sel.count > 0) {
-      res.disparity_min = dmin;
-      res.disparity_max = dmax;
+      // fb / z is decreasing in z and the rounded division keeps that order, so the extreme
+      // disparities are exactly those of the extreme depths.
+      res.disparity_min = fb / res.depth_max_m;
+      res.disparity_max = fb / res.depth_min_m;
       res.disparity_p01 = sel.values[0];
       res.disparity_median = sel.values[1];
       res.disparity_p99 = sel.values[2];
